@@ -307,7 +307,12 @@ impl FrequencyGrid {
 
     /// Walks ln ω over [lo, hi] in steps of at most 1/points_per_decade decade, calling
     /// `visit(u_prev, u)` for each step (u = ln ω).
-    fn walk(&self, lo: f64, hi: f64, mut visit: impl FnMut(f64, f64) -> Result<()>) -> Result<()> {
+    pub(crate) fn walk(
+        &self,
+        lo: f64,
+        hi: f64,
+        mut visit: impl FnMut(f64, f64) -> Result<()>,
+    ) -> Result<()> {
         let (ul, uh) = (lo.ln(), hi.ln());
         let steps = (((uh - ul) / core::f64::consts::LN_10) * f64::from(self.points_per_decade))
             .ceil()

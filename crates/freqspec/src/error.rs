@@ -79,6 +79,15 @@ pub enum FreqSpecError {
         /// Where (rad/s).
         omega: f64,
     },
+    /// The frequency grid cannot resolve the loop for the Nyquist criterion (its ends do not
+    /// reach the loop's asymptotes, or the winding number is not an integer).
+    #[error("the frequency grid cannot resolve the loop at omega = {omega} rad/s: {reason}")]
+    UnresolvedLoop {
+        /// Where the problem was seen (rad/s).
+        omega: f64,
+        /// What is wrong, in words.
+        reason: &'static str,
+    },
 }
 
 /// Shorthand for `Result<T, FreqSpecError>`.

@@ -22,13 +22,14 @@
 //! (Ki > 0) as the integer PID's −π/2 does, and the filter adds −atan(Tf ω). The convention is the
 //! crate's ([`FrequencyResponse::phase`]); the tests check it against the numerical continuation.
 //!
-//! # Stability is not checked
-//! The FOPID loop is not rational, so Routh–Hurwitz does not apply, and this crate has no Nyquist
-//! criterion yet (issue 11): `Series<FractionalPid, DoubleIntegrator>` reports
-//! [`Stability::Unknown`], never `Stable`. By the crate's one stability rule
-//! ([`Stability::constraint_margin`]: unverified = violated) its stability constraint is violated,
-//! so a FOPID report is never feasible until the Nyquist criterion exists. Specs (a)–(e) and the
-//! cost are computed as for any loop.
+//! # Stability by the Nyquist criterion
+//! The FOPID loop is not rational, so Routh–Hurwitz does not apply; its response is analytic in
+//! the open right half plane (principal branch) with a pole of order λ (+ 2 for 1/s²) at the
+//! origin, and `Series<FractionalPid, DoubleIntegrator>` (also with a [`crate::TransferFunction`]
+//! or a [`crate::DelayedPlant`]) is checked by the Nyquist criterion ([`crate::nyquist`]) on the
+//! spec's grid. When the criterion cannot decide on that grid the result is
+//! [`Stability::Unknown`], which by the crate's one rule ([`Stability::constraint_margin`])
+//! violates the stability constraint. Specs (a)–(e) and the cost are computed as for any loop.
 
 use crate::response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, Series, Stability,
@@ -105,14 +106,6 @@ impl FrequencyResponse for FractionalPid {
             im.atan2(re)
         };
         n - (self.tf() * omega).atan()
-    }
-}
-
-impl ClosedLoopStability for Series<FractionalPid, DoubleIntegrator> {
-    /// [`Stability::Unknown`]: the loop is not rational (no Routh–Hurwitz), and the Nyquist
-    /// criterion is not implemented yet; the stability constraint is reported as unverified.
-    fn closed_loop_stability(&self) -> Stability {
-        Stability::Unknown
     }
 }
 
@@ -207,18 +200,31 @@ mod tests {
     }
 
     #[test]
-    fn the_loop_is_never_counted_as_checked() {
+    fn integer_orders_get_the_pid_verdict_by_nyquist() {
         let f = FractionalPid::from(controllers::ROBUST_PID_EQ32.to_parallel());
         let l = Series::new(f, DoubleIntegrator);
-        assert_eq!(l.closed_loop_stability(), Stability::Unknown);
+        assert!(l.closed_loop_stability().is_stable());
         let r = crate::LoopSpec::paper().evaluate(&l).unwrap();
-        assert_eq!(r.stability, Stability::Unknown);
-        // Unverified stability violates the stability constraint: never feasible.
-        let stab = r
-            .constraint(crate::ConstraintKind::ClosedLoopStability)
-            .unwrap();
-        assert!(stab.margin < 0.0, "{stab:?}");
-        assert!(!r.feasible());
+        assert!(r.stability.is_stable());
+        // Eq. 32 as a FOPID with λ = μ = 1 meets the paper's specs, as the PID does.
+        assert!(r.feasible());
+        // The PID's Routh verdict agrees on stable and unstable gains (λ = μ = 1).
+        for (kp, ki, kd, tf) in [
+            (1853.4, 1.72619, 76.54542, 0.00413),
+            (583.42, 3012.1, 40.5073, 0.0069),
+            (10.0, 1000.0, 1.0, 0.01),
+            (100.0, 10.0, 0.5, 0.01),
+        ] {
+            let p = ParallelPid::new(kp, ki, kd, tf).unwrap();
+            let fo = Series::new(FractionalPid::from(p), DoubleIntegrator);
+            let routh = Series::new(p, DoubleIntegrator).closed_loop_stability();
+            assert_eq!(
+                fo.closed_loop_stability().is_stable(),
+                routh.is_stable(),
+                "{kp} {ki} {kd} {tf}"
+            );
+            assert_ne!(fo.closed_loop_stability(), Stability::Unknown);
+        }
         // Every other spec is the PID's, through the general analysis.
         let pid = crate::LoopSpec::paper()
             .evaluate(&Series::new(controllers::ROBUST_PID_EQ32, DoubleIntegrator))

@@ -2,8 +2,10 @@
 
 pub mod analysis;
 mod bode;
+mod delay;
 mod error;
 mod fopid;
+pub mod nyquist;
 mod pid;
 mod pid_loop;
 mod poly;
@@ -20,8 +22,12 @@ pub use controllers::{
     ANGEL_VIOLA_2018_PRINTED, ControllerError, EQ23_FILTER_RATIO, FractionalPid, Oustaloup,
     OustaloupBand, ParallelPid, ROBUST_PID_EQ32, StandardPid, angel_viola_2018, eq23_filter,
 };
+pub use delay::{Delay, DelayedPlant};
 pub use error::{FreqSpecError, Result};
 pub use num_complex::Complex64;
+pub use nyquist::{
+    NyquistChecked, NyquistReport, OpenLoopPoles, nyquist, nyquist_stability, routh_hurwitz,
+};
 pub use pid_loop::PidLoop;
 pub use response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, PHASE_ANCHOR_OMEGA, Series,

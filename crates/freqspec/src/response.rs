@@ -186,6 +186,13 @@ impl Stability {
 pub trait ClosedLoopStability {
     /// Checks the closed loop.
     fn closed_loop_stability(&self) -> Stability;
+
+    /// Checks the closed loop with the analyses' frequency grid (used by loops checked by the
+    /// Nyquist criterion, [`crate::nyquist`]); the default ignores the grid.
+    fn closed_loop_stability_on(&self, grid: &crate::FrequencyGrid) -> Stability {
+        let _ = grid;
+        self.closed_loop_stability()
+    }
 }
 
 /// Wraps a loop whose closed-loop stability this crate cannot check (any [`FrequencyResponse`]),

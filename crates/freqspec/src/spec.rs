@@ -606,7 +606,7 @@ impl LoopSpec {
             t_max_omega: t_peak.omega,
             s_max_db: s_peak.db(),
             s_max_omega: s_peak.omega,
-            stability: l.closed_loop_stability(),
+            stability: l.closed_loop_stability_on(&self.grid),
         });
         report.check_finite()
     }
