@@ -17,7 +17,7 @@ use num_complex::Complex64;
 /// ```
 /// use freqspec::{Delay, FrequencyResponse};
 /// let d = Delay::new(0.25)?;
-/// assert_eq!(d.phase(8.0), -2.0); // −ωL, exactly
+/// assert_eq!(d.phase(8.0).to_bits(), (-2.0_f64).to_bits()); // −ωL, exactly
 /// assert!((d.magnitude(8.0) - 1.0).abs() < 1e-15);
 /// assert!(Delay::new(-1.0).is_err());
 /// # Ok::<(), freqspec::FreqSpecError>(())
@@ -99,7 +99,7 @@ mod tests {
         let d = Delay::new(0.37).unwrap();
         for i in 0..400 {
             let w = 10f64.powf(-3.0 + 7.0 * f64::from(i) / 399.0);
-            assert_eq!(d.phase(w), -w * 0.37);
+            assert_eq!(d.phase(w).to_bits(), (-w * 0.37).to_bits());
             let h = d.response(w);
             // The response is e^{jφ}: same point on the unit circle.
             let e = Complex64::from_polar(1.0, d.phase(w));
@@ -115,6 +115,6 @@ mod tests {
                 Err(FreqSpecError::InvalidParameter { name: "delay", .. })
             ));
         }
-        assert_eq!(Delay::new(0.0).unwrap().phase(5.0), 0.0);
+        assert_eq!(Delay::new(0.0).unwrap().phase(5.0).abs().to_bits(), 0);
     }
 }

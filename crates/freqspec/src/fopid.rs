@@ -31,9 +31,9 @@
 //! [`Stability::Unknown`], which by the crate's one rule ([`Stability::constraint_margin`])
 //! violates the stability constraint. Specs (a)–(e) and the cost are computed as for any loop.
 
-use crate::response::{
-    ClosedLoopStability, DoubleIntegrator, FrequencyResponse, Series, Stability,
-};
+use crate::response::FrequencyResponse;
+#[cfg(doc)]
+use crate::response::{DoubleIntegrator, Series, Stability};
 use controllers::{FractionalPid, Oustaloup};
 use core::f64::consts::{FRAC_PI_2, PI};
 use num_complex::Complex64;
@@ -145,6 +145,7 @@ impl FrequencyResponse for Oustaloup {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::response::{ClosedLoopStability, DoubleIntegrator, Series, Stability};
     use controllers::{OustaloupBand, ParallelPid};
     use proptest::prelude::*;
 

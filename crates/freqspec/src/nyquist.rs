@@ -302,7 +302,7 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     let (w_lo, w_hi) = (grid.omega_min(), grid.omega_max());
     let unresolved = |omega, reason| Err(FreqSpecError::UnresolvedLoop { omega, reason });
     let top = l.response(w_hi);
-    if !(top.norm() < 1.0) {
+    if top.norm().is_nan() || top.norm() >= 1.0 {
         return unresolved(w_hi, "|L| >= 1 at the grid's upper end; raise omega_max");
     }
     // Poles on the positive imaginary axis, sorted and merged.
@@ -310,7 +310,10 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     let mut count = 0usize;
     let mut overflow = false;
     l.visit_axis_poles(&mut |w0, m| {
-        if let Some(slot) = axis[..count].iter_mut().find(|(w, _)| *w == w0) {
+        if let Some(slot) = axis[..count]
+            .iter_mut()
+            .find(|(w, _)| w.to_bits() == w0.to_bits())
+        {
             slot.1 += m;
         } else if count < MAX_AXIS_POLES {
             axis[count] = (w0, m);
@@ -342,7 +345,7 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     let lo_l = first.f - 1.0;
     // The asymptote's argument A(0+) and the representative of arg(1 + L(jω_lo)) next to it.
     let a0 = if n > 0.0 {
-        if !(lo_l.norm() > 1.0) {
+        if lo_l.norm().is_nan() || lo_l.norm() <= 1.0 {
             return unresolved(
                 w_lo,
                 "|L| <= 1 at the grid's lower end of a loop with integrators",
