@@ -333,6 +333,17 @@ impl FrequencyGrid {
     /// [`FreqSpecError::NonFinite`] if L evaluates to NaN, [`FreqSpecError::TooManyCrossings`].
     pub fn gain_crossovers<L: FrequencyResponse + ?Sized>(&self, l: &L) -> Result<Crossings> {
         let mut out = Crossings::default();
+        self.for_each_gain_crossover(l, |c| out.push(c))?;
+        Ok(out)
+    }
+
+    /// The gain crossovers of [`FrequencyGrid::gain_crossovers`], handed to `out` one by one
+    /// (no capacity).
+    pub(crate) fn for_each_gain_crossover<L: FrequencyResponse + ?Sized>(
+        &self,
+        l: &L,
+        mut out: impl FnMut(Crossing) -> Result<()>,
+    ) -> Result<()> {
         let g = |u: f64| l.magnitude(u.exp()).ln();
         let mut g_prev = check("|L|", self.omega_min, g(self.omega_min.ln()))?;
         // The sample before `a` (log ω and ln|L|), to spot a pair of crossovers that falls
@@ -344,7 +355,7 @@ impl FrequencyGrid {
             if (g_prev < 0.0) != (gb < 0.0) {
                 let u = illinois(g, a, b, g_prev, gb);
                 let omega = u.exp();
-                out.push(Crossing {
+                out(Crossing {
                     omega,
                     magnitude: l.magnitude(omega),
                     phase: l.phase(omega),
@@ -361,7 +372,7 @@ impl FrequencyGrid {
                         for (lo, hi, glo, ghi) in [(u0, ue, g0, ge), (ue, b, ge, gb)] {
                             let u = illinois(g, lo, hi, glo, ghi);
                             let omega = u.exp();
-                            out.push(Crossing {
+                            out(Crossing {
                                 omega,
                                 magnitude: l.magnitude(omega),
                                 phase: l.phase(omega),
@@ -373,8 +384,7 @@ impl FrequencyGrid {
             before = Some((a, g_prev));
             g_prev = gb;
             Ok(())
-        })?;
-        Ok(out)
+        })
     }
 
     /// All phase crossovers (continuous phase φ = −π + 2πk, any integer k) in the grid's range.
@@ -383,13 +393,30 @@ impl FrequencyGrid {
     /// As [`FrequencyGrid::gain_crossovers`].
     pub fn phase_crossovers<L: FrequencyResponse + ?Sized>(&self, l: &L) -> Result<Crossings> {
         let mut out = Crossings::default();
+        self.for_each_phase_crossover(l, 0.0, |c| out.push(c))?;
+        Ok(out)
+    }
+
+    /// The phase crossovers of [`FrequencyGrid::phase_crossovers`], handed to `out` one by one
+    /// (no capacity); with `floor` > 0 a grid step whose two ends both have |L| < `floor` is
+    /// skipped (the many crossings of a delayed loop's high-frequency tail, whose gain margins
+    /// all exceed 1/`floor`).
+    pub(crate) fn for_each_phase_crossover<L: FrequencyResponse + ?Sized>(
+        &self,
+        l: &L,
+        floor: f64,
+        mut out: impl FnMut(Crossing) -> Result<()>,
+    ) -> Result<()> {
         let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
         let mut q_prev = check("phase", self.omega_min, q(self.omega_min.ln()))?;
         self.walk(self.omega_min, self.omega_max, |a, b| {
             let qb = check("phase", b.exp(), q(b))?;
             // Integer branch indices of the two samples (exact small integers as f64 → i64).
             let (ka, kb) = (q_prev.floor() as i64, qb.floor() as i64);
-            if ka != kb {
+            let skip = |a: f64, b: f64| {
+                floor > 0.0 && l.magnitude(a.exp()).max(l.magnitude(b.exp())) < floor
+            };
+            if ka != kb && !skip(a, b) {
                 // One integer level k between the two samples (several if the phase jumps).
                 let (lo_k, hi_k) = if ka < kb { (ka + 1, kb) } else { (kb + 1, ka) };
                 for k in lo_k..=hi_k {
@@ -404,7 +431,7 @@ impl FrequencyGrid {
                         illinois(h, a, b, ha, hb)
                     };
                     let omega = u.exp();
-                    out.push(Crossing {
+                    out(Crossing {
                         omega,
                         magnitude: l.magnitude(omega),
                         phase: l.phase(omega),
@@ -413,8 +440,7 @@ impl FrequencyGrid {
             }
             q_prev = qb;
             Ok(())
-        })?;
-        Ok(out)
+        })
     }
 
     /// Worst phase margin and worst gain margin.
@@ -431,7 +457,13 @@ impl FrequencyGrid {
     /// max |f| over [lo, hi]: grid walk, then golden-section refinement on the two grid intervals
     /// around every grid-local maximum (end points included, where only the one interval inside
     /// the range is refined).
-    fn sup(&self, lo: f64, hi: f64, f: impl Fn(f64) -> f64, what: &'static str) -> Result<Peak> {
+    pub(crate) fn sup(
+        &self,
+        lo: f64,
+        hi: f64,
+        f: impl Fn(f64) -> f64,
+        what: &'static str,
+    ) -> Result<Peak> {
         let fu = |u: f64| f(u.exp());
         let v_lo = check(what, lo, f(lo))?;
         let mut best = Peak {

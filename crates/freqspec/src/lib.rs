@@ -5,6 +5,7 @@ mod bode;
 mod delay;
 mod error;
 mod fopid;
+mod margins;
 pub mod nyquist;
 mod pid;
 mod pid_loop;
@@ -24,6 +25,7 @@ pub use controllers::{
 };
 pub use delay::{Delay, DelayedPlant};
 pub use error::{FreqSpecError, Result};
+pub use margins::{DiskMargin, LoopMargins, MarginOptions, all_margins, delay_margin};
 pub use num_complex::Complex64;
 pub use nyquist::{
     NyquistChecked, NyquistReport, OpenLoopPoles, nyquist, nyquist_stability, routh_hurwitz,

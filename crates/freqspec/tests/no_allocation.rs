@@ -30,6 +30,14 @@ fn evaluations_do_not_allocate() {
         .series(&TransferFunction::new(&[1.0], &[1.0, 0.0, 0.0]).unwrap())
         .unwrap();
     let grid = FrequencyGrid::default();
+    let plant = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let pi = freqspec::ParallelPid::new(1.14, 0.454, 0.0, 0.0).unwrap();
+    let rational = Series::new(pi, plant.clone());
+    let delayed = Series::new(pi, plant.clone().with_delay(0.5).unwrap());
+    let fopid = Series::new(
+        freqspec::FractionalPid::from(pid.to_parallel()),
+        DoubleIntegrator,
+    );
     let mut g = [0.0; 6];
     let mut points = [None; 801];
     // Sanity check that the counter works at all.
@@ -53,6 +61,12 @@ fn evaluations_do_not_allocate() {
         }
         black_box(spec.evaluate(&general).unwrap());
         black_box(spec.evaluate(&tf).unwrap());
+        // Issue 11: Routh on PID x rational plant, Nyquist on delayed and FOPID loops.
+        use freqspec::ClosedLoopStability;
+        black_box(rational.closed_loop_stability());
+        black_box(freqspec::nyquist(&delayed, &grid).unwrap());
+        black_box(delayed.closed_loop_stability_on(&grid));
+        black_box(spec.evaluate(&fopid).unwrap());
         black_box(grid.margins(&tf).unwrap());
         black_box(grid.sup_sensitivity(&general, 10.0).unwrap());
         black_box(flat_phase_cost(&tf, 50.0, 90.0, -2.0).unwrap());
