@@ -95,6 +95,28 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.finish();
+
+    // Issue 11: the full analysis (all margins, Ms, Mt, disk margin, Nyquist stability) of a PID
+    // on a 3rd-order plant with a dead time, 1/(s + 1)³ e^{−0.5 s}.
+    let plant = freqspec::TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0])
+        .unwrap()
+        .with_delay(0.5)
+        .unwrap();
+    let pid = freqspec::ParallelPid::new(1.2, 0.45, 0.6, 0.06).unwrap();
+    let delayed = Series::new(pid, plant);
+    let narrow = FrequencyGrid::new(1e-3, 1e3, 40).unwrap();
+    let opts = freqspec::MarginOptions::default();
+    let mut g = c.benchmark_group("delayed_loop");
+    g.bench_function("all_margins_default_grid", |b| {
+        b.iter(|| freqspec::all_margins(black_box(&delayed), &grid, opts).unwrap())
+    });
+    g.bench_function("all_margins_1e-3_1e3", |b| {
+        b.iter(|| freqspec::all_margins(black_box(&delayed), &narrow, opts).unwrap())
+    });
+    g.bench_function("nyquist_default_grid", |b| {
+        b.iter(|| freqspec::nyquist(black_box(&delayed), &grid).unwrap())
+    });
+    g.finish();
 }
 
 criterion_group!(benches, bench);
