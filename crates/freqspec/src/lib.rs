@@ -12,6 +12,7 @@ mod pid_loop;
 mod poly;
 mod quadrature;
 mod response;
+mod sampled;
 mod spec;
 mod tf;
 
@@ -35,6 +36,7 @@ pub use response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, PHASE_ANCHOR_OMEGA, Series,
     Stability, Unchecked,
 };
+pub use sampled::{MAX_ZOH_ORDER, Tustin, ZohPlant, nyquist_grid};
 pub use spec::{
     Constraint, ConstraintKind, Constraints, LoopSpec, LoopSpecBuilder, MAX_CONSTRAINTS, SpecReport,
 };

@@ -166,7 +166,10 @@ pub fn all_margins<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
     })?;
     let mut gain_margins = Vec::new();
     grid.for_each_phase_crossover(l, floor, |c| {
-        gain_margins.push(c);
+        // A crossing where |L| itself is below the floor (e.g. at a zero) is not listed either.
+        if c.magnitude >= floor {
+            gain_margins.push(c);
+        }
         Ok(())
     })?;
     let delay_margins: Vec<f64> = phase_margins.iter().map(delay_margin).collect();
