@@ -121,6 +121,26 @@ pub(crate) fn parse_list(s: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
+/// The one parser of a rational plant flag `NUM/DEN` (shared by `freq` and `step`): two
+/// comma-separated coefficient lists, highest power first, e.g. `1/1,3,3,1` for 1/(s + 1)³.
+/// Syntax errors, non-finite coefficients, an empty or all-zero polynomial and an improper plant
+/// are bad input naming `flag`.
+pub(crate) fn parse_plant(
+    flag: &str,
+    s: &str,
+) -> Result<delta_pid::freqspec::TransferFunction, CliError> {
+    let usage = |why: String| CliError::Usage(format!("{flag} {s:?}: {why}"));
+    let (num, den) = s
+        .split_once('/')
+        .ok_or_else(|| usage("expected NUM/DEN, e.g. 1/1,3,3,1".into()))?;
+    let num = parse_list(num).map_err(|e| usage(format!("numerator: {e}")))?;
+    let den = parse_list(den).map_err(|e| usage(format!("denominator: {e}")))?;
+    delta_pid::freqspec::TransferFunction::new(&num, &den).map_err(|e| CliError::Flag {
+        flag: flag.into(),
+        source: e.into(),
+    })
+}
+
 /// Prints a clap error: help and version go to stdout with code 0; a usage error becomes one line
 /// on stderr with code 2.
 pub(crate) fn report_parse_error(err: &clap::Error) -> ExitCode {
@@ -171,6 +191,28 @@ mod tests {
         assert!(parse_triple("1,2,x").is_err());
         assert!(parse_triple("1,2,NaN").is_err());
         assert!(parse_triple("1,2,inf").is_err());
+    }
+
+    #[test]
+    fn plants_parse_and_bad_ones_are_refused() {
+        let g = parse_plant("--plant", "1/1,3,3,1").unwrap();
+        assert_eq!(g.denominator(), &[1.0, 3.0, 3.0, 1.0]);
+        assert!(parse_plant("--plant", "2,1/1,0,0").is_ok());
+        for bad in [
+            "1/",
+            "1",
+            "1/0,0",
+            "/1,1",
+            "1,0,0/1,1",
+            "1/1,inf",
+            "1/1,NaN",
+            "x/1",
+            "1/1,,2",
+        ] {
+            let e = parse_plant("--plant", bad).unwrap_err();
+            assert_eq!(e.exit_code(), 2, "{bad}");
+            assert!(e.to_string().contains("--plant"), "{bad}: {e}");
+        }
     }
 
     #[test]
