@@ -414,7 +414,7 @@ impl FrequencyGrid {
             // Integer branch indices of the two samples (exact small integers as f64 → i64).
             let (ka, kb) = (q_prev.floor() as i64, qb.floor() as i64);
             let skip = |a: f64, b: f64| {
-                floor > 0.0 && l.magnitude(a.exp()).max(l.magnitude(b.exp())) < floor
+                floor > 0.0 && l.magnitude(b.exp()) < floor && l.magnitude(a.exp()) < floor
             };
             if ka != kb && !skip(a, b) {
                 // One integer level k between the two samples (several if the phase jumps).

@@ -214,34 +214,56 @@ struct Sample {
     u: f64,
     /// 1 + L
     f: Complex64,
-    /// continuous phase of L
+    /// continuous phase of L (computed only where |L| ≥ 1, see `has_phase`)
     phase: f64,
+    has_phase: bool,
 }
 
 impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
     fn sample(&mut self, u: f64) -> Result<Sample> {
         let w = u.exp();
         let f = 1.0 + self.l.response(w);
-        let phase = self.l.phase(w);
+        // The phase of L is needed only where |L| ≥ 1 (outside the exact tail case).
+        let phase = if (f - 1.0).norm() >= 1.0 {
+            self.l.phase(w)
+        } else {
+            0.0
+        };
         if !(f.re.is_finite() && f.im.is_finite() && phase.is_finite()) {
             return Err(FreqSpecError::NonFinite {
                 quantity: "L (Nyquist walk)",
                 omega: w,
             });
         }
+        let has_phase = (f - 1.0).norm() >= 1.0;
         let d = f.norm();
         self.min_dist = self.min_dist.min(d);
         if d <= 1e-12 {
             self.marginal = true;
         }
-        Ok(Sample { u, f, phase })
+        Ok(Sample {
+            u,
+            f,
+            phase,
+            has_phase,
+        })
     }
 
     /// The change of arg(1 + L) from `a` to `b`, bisecting until each piece is resolved.
     fn increment(&mut self, a: Sample, b: Sample, depth: u32) -> Result<f64> {
         let d = (b.f / a.f).arg();
         let tail = (a.f - 1.0).norm() < 1.0 && (b.f - 1.0).norm() < 1.0;
-        if tail || (d.abs() <= FRAC_PI_4 && (b.phase - a.phase).abs() <= FRAC_PI_2) {
+        if tail {
+            return Ok(d);
+        }
+        let phase = |s: Sample| {
+            if s.has_phase {
+                s.phase
+            } else {
+                self.l.phase(s.u.exp())
+            }
+        };
+        if d.abs() <= FRAC_PI_4 && (phase(b) - phase(a)).abs() <= FRAC_PI_2 {
             return Ok(d);
         }
         if depth == 0 || self.marginal {
