@@ -3,7 +3,7 @@
 //! e^{−jωL} has magnitude 1 and the continuous phase −ωL exactly (no Padé approximation), so a
 //! delayed plant is [`Series`]`<`[`TransferFunction`]`, `[`Delay`]`>` ([`DelayedPlant`]) and a
 //! loop with a PID is `Series<StandardPid, DelayedPlant>`; the crate's analyses
-//! ([`crate::all_margins`], [`crate::nyquist`]) handle its infinitely many phase crossovers.
+//! ([`crate::all_margins`], [`crate::nyquist()`]) handle its infinitely many phase crossovers.
 //! Reference: K. J. Åström and R. M. Murray, *Feedback Systems*, 2nd ed. (2021), §9.3 (the
 //! Nyquist criterion for loops with time delay) and §10.3 (delay margin).
 

@@ -26,7 +26,7 @@
 //! The FOPID loop is not rational, so Routh–Hurwitz does not apply; its response is analytic in
 //! the open right half plane (principal branch) with a pole of order λ (+ 2 for 1/s²) at the
 //! origin, and `Series<FractionalPid, DoubleIntegrator>` (also with a [`crate::TransferFunction`]
-//! or a [`crate::DelayedPlant`]) is checked by the Nyquist criterion ([`crate::nyquist`]) on the
+//! or a [`crate::DelayedPlant`]) is checked by the Nyquist criterion ([`crate::nyquist()`]) on the
 //! spec's grid. When the criterion cannot decide on that grid the result is
 //! [`Stability::Unknown`], which by the crate's one rule ([`Stability::constraint_margin`])
 //! violates the stability constraint. Specs (a)–(e) and the cost are computed as for any loop.

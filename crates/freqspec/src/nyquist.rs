@@ -431,7 +431,7 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     })
 }
 
-/// A loop whose closed-loop stability is checked by the Nyquist criterion ([`nyquist`]) on
+/// A loop whose closed-loop stability is checked by the Nyquist criterion ([`nyquist()`]) on
 /// `grid` (any [`FrequencyResponse`] that knows its open-loop poles, [`OpenLoopPoles`]); an
 /// error of the criterion reports [`Stability::Unknown`], which never counts as satisfied.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -488,7 +488,7 @@ impl<L: OpenLoopPoles> OpenLoopPoles for NyquistChecked<L> {
     }
 }
 
-/// [`nyquist`]'s verdict as a [`Stability`]; [`Stability::Unknown`] when the criterion cannot
+/// [`nyquist()`]'s verdict as a [`Stability`]; [`Stability::Unknown`] when the criterion cannot
 /// decide on this grid.
 pub fn nyquist_stability<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     l: &L,

@@ -188,7 +188,7 @@ pub trait ClosedLoopStability {
     fn closed_loop_stability(&self) -> Stability;
 
     /// Checks the closed loop with the analyses' frequency grid (used by loops checked by the
-    /// Nyquist criterion, [`crate::nyquist`]); the default ignores the grid.
+    /// Nyquist criterion, [`crate::nyquist()`]); the default ignores the grid.
     fn closed_loop_stability_on(&self, grid: &crate::FrequencyGrid) -> Stability {
         let _ = grid;
         self.closed_loop_stability()

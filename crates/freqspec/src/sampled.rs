@@ -21,7 +21,7 @@
 //! without lightly damped modes near it.
 //!
 //! The unit circle is the sampled loop's Nyquist contour: the open-loop poles keep their side
-//! (left half plane ↔ inside, origin ↔ z = 1), so [`crate::nyquist`] applies on a grid whose
+//! (left half plane ↔ inside, origin ↔ z = 1), so [`crate::nyquist()`] applies on a grid whose
 //! upper end is the Nyquist frequency π/T ([`nyquist_grid`]), where L is real.
 
 // Dense fixed-size matrix kernels (expm, Gaussian elimination) read clearer with indices.
