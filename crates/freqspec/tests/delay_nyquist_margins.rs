@@ -199,3 +199,42 @@ proptest! {
         prop_assert_eq!(m.stability.is_stable(), expected);
     }
 }
+
+#[test]
+fn loop_spec_evaluates_pid_on_general_and_delayed_plants() {
+    use freqspec::{LoopSpec, StandardPid};
+    // A spec for a process loop: PM ≥ 45°, crossover in [0.1, 2] rad/s.
+    let spec = LoopSpec::builder()
+        .phase_margin_deg(45.0)
+        .unwrap()
+        .crossover_range(0.1, 2.0)
+        .unwrap()
+        .noise_attenuation(20.0, -10.0)
+        .unwrap()
+        .disturbance_rejection(0.01, -20.0)
+        .unwrap()
+        .build();
+    let g = tf(&[1.0], &[1.0, 3.0, 3.0, 1.0]);
+    let c = StandardPid::new(1.14, 1.14 / 0.454, 0.0, 0.0).unwrap();
+    let r = spec.evaluate(&Series::new(c, g.clone())).unwrap();
+    assert!(r.stability.is_stable());
+    assert!((r.phase_margin_deg - 60.01).abs() < 0.01);
+    assert!(r.feasible(), "{r:?}");
+    // With a dead time the PM drops by ωc·L (ωc unchanged, |e^{-jωL}| = 1).
+    let d = spec
+        .evaluate(&Series::new(c, g.clone().with_delay(0.5).unwrap()))
+        .unwrap();
+    assert!((r.gain_crossover - d.gain_crossover).abs() < 1e-12);
+    assert_relative_eq!(
+        r.phase_margin_deg - d.phase_margin_deg,
+        (0.5 * r.gain_crossover).to_degrees(),
+        max_relative = 1e-9
+    );
+    assert!(d.stability.is_stable());
+    // Past its delay margin the loop is unstable, and the report infeasible.
+    let u = spec
+        .evaluate(&Series::new(c, g.with_delay(2.2).unwrap()))
+        .unwrap();
+    assert!(!u.stability.is_stable());
+    assert!(!u.feasible());
+}
