@@ -189,7 +189,7 @@ impl Default for FrequencyGrid {
 }
 
 /// Illinois false position for f(u) = 0 on [a, b] with f(a)·f(b) < 0.
-fn illinois(
+pub(crate) fn illinois(
     mut f: impl FnMut(f64) -> f64,
     mut a: f64,
     mut b: f64,

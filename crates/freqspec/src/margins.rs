@@ -18,7 +18,7 @@
 //! grid step whose samples are more than 2 % below the largest can be missed — raise the grid's
 //! density for very lightly damped loops).
 
-use crate::analysis::{Crossing, FrequencyGrid, Peak, golden_max};
+use crate::analysis::{Crossing, FrequencyGrid, Peak, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability};
 use core::f64::consts::PI;
@@ -159,22 +159,12 @@ pub fn all_margins<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
             requirement: "finite and >= 0",
         });
     }
-    let mut phase_margins = Vec::new();
-    grid.for_each_gain_crossover(l, |c| {
-        phase_margins.push(c);
-        Ok(())
-    })?;
-    let mut gain_margins = Vec::new();
-    grid.for_each_phase_crossover(l, floor, |c| {
-        // A crossing where |L| itself is below the floor (e.g. at a zero) is not listed either.
-        if c.magnitude >= floor {
-            gain_margins.push(c);
-        }
-        Ok(())
-    })?;
+    let mut samples = sample(l, grid)?;
+    let phase_margins = gain_crossovers(l, &samples);
+    let gain_margins = phase_crossovers(l, &mut samples, floor)?;
     let delay_margins: Vec<f64> = phase_margins.iter().map(delay_margin).collect();
     let delay_margin = delay_margins.iter().copied().reduce(f64::min);
-    let [ms, mt, dm] = peaks(l, grid)?;
+    let [ms, mt, dm] = peaks(l, &samples);
     Ok(LoopMargins {
         gain_margins,
         phase_margins,
@@ -195,35 +185,143 @@ fn peak_quantities(l: Complex64) -> [f64; 3] {
     [1.0 / dn, l.norm() / dn, (1.0 - l).norm() / dn]
 }
 
-/// Ms, Mt and sup |(1 − L)/(1 + L)| over the grid (module docs).
-fn peaks<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<[Peak; 3]> {
-    let mut samples: Vec<(f64, [f64; 3])> = Vec::new();
-    let eval = |u: f64| -> Result<[f64; 3]> {
+/// One grid sample: ln ω, L, ln|L| and (lazily) q = (φ + π)/2π.
+struct Sample {
+    u: f64,
+    l: Complex64,
+    g: f64,
+    q: Option<f64>,
+}
+
+/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once.
+fn sample<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<Vec<Sample>> {
+    let mut out = Vec::new();
+    let mut push = |u: f64| -> Result<()> {
         let w = u.exp();
-        let q = peak_quantities(l.response(w));
-        if q.iter().any(|v| v.is_nan()) {
+        let v = l.response(w);
+        if v.re.is_nan() || v.im.is_nan() {
             return Err(FreqSpecError::NonFinite {
-                quantity: "|S|, |T|",
+                quantity: "L",
                 omega: w,
             });
         }
-        Ok(q)
-    };
-    let u0 = grid.omega_min().ln();
-    samples.push((u0, eval(u0)?));
-    grid.walk(grid.omega_min(), grid.omega_max(), |_, b| {
-        samples.push((b, eval(b)?));
+        out.push(Sample {
+            u,
+            l: v,
+            g: v.norm().ln(),
+            q: None,
+        });
         Ok(())
-    })?;
+    };
+    push(grid.omega_min().ln())?;
+    grid.walk(grid.omega_min(), grid.omega_max(), |_, b| push(b))?;
+    Ok(out)
+}
+
+fn crossing<L: FrequencyResponse + ?Sized>(l: &L, u: f64) -> Crossing {
+    let omega = u.exp();
+    Crossing {
+        omega,
+        magnitude: l.magnitude(omega),
+        phase: l.phase(omega),
+    }
+}
+
+/// The gain crossovers from the samples, by the method of [`FrequencyGrid::gain_crossovers`]
+/// (sign changes of ln|L|, and pairs hidden between two samples next to a local extremum).
+fn gain_crossovers<L: FrequencyResponse + ?Sized>(l: &L, s: &[Sample]) -> Vec<Crossing> {
+    let g = |u: f64| l.magnitude(u.exp()).ln();
+    let mut out = Vec::new();
+    for i in 1..s.len() {
+        let (a, b) = (&s[i - 1], &s[i]);
+        if (a.g < 0.0) != (b.g < 0.0) {
+            out.push(crossing(l, illinois(g, a.u, b.u, a.g, b.g)));
+        } else if i >= 2 {
+            let z = &s[i - 2];
+            let same_sign = (z.g < 0.0) == (a.g < 0.0);
+            if same_sign && a.g.abs() < z.g.abs() && a.g.abs() < b.g.abs() {
+                let sg = if a.g > 0.0 { -1.0 } else { 1.0 };
+                let (ue, ve) = golden_max(|u| sg * g(u), z.u, b.u);
+                let ge = sg * ve;
+                if ge.is_finite() && (ge < 0.0) != (a.g < 0.0) {
+                    out.push(crossing(l, illinois(g, z.u, ue, z.g, ge)));
+                    out.push(crossing(l, illinois(g, ue, b.u, ge, b.g)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The phase crossovers from the samples, by the method of [`FrequencyGrid::phase_crossovers`];
+/// the phase is evaluated only at samples next to a step where |L| ≥ `floor`, and crossings where
+/// |L| < `floor` are not listed.
+fn phase_crossovers<L: FrequencyResponse + ?Sized>(
+    l: &L,
+    s: &mut [Sample],
+    floor: f64,
+) -> Result<Vec<Crossing>> {
+    let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
+    let mut out = Vec::new();
+    let ln_floor = if floor > 0.0 {
+        floor.ln()
+    } else {
+        f64::NEG_INFINITY
+    };
+    for i in 1..s.len() {
+        if s[i - 1].g < ln_floor && s[i].g < ln_floor {
+            continue;
+        }
+        for j in [i - 1, i] {
+            if s[j].q.is_none() {
+                let v = q(s[j].u);
+                if v.is_nan() {
+                    return Err(FreqSpecError::NonFinite {
+                        quantity: "phase",
+                        omega: s[j].u.exp(),
+                    });
+                }
+                s[j].q = Some(v);
+            }
+        }
+        let (ua, ub) = (s[i - 1].u, s[i].u);
+        let (qa, qb) = (s[i - 1].q.unwrap_or(0.0), s[i].q.unwrap_or(0.0));
+        let (ka, kb) = (qa.floor() as i64, qb.floor() as i64);
+        if ka == kb {
+            continue;
+        }
+        let (lo_k, hi_k) = if ka < kb { (ka + 1, kb) } else { (kb + 1, ka) };
+        for k in lo_k..=hi_k {
+            let k = k as f64;
+            let (ha, hb) = (qa - k, qb - k);
+            let u = if hb == 0.0 {
+                ub
+            } else if ha == 0.0 {
+                ua
+            } else {
+                illinois(|u| q(u) - k, ua, ub, ha, hb)
+            };
+            let c = crossing(l, u);
+            if c.magnitude >= floor {
+                out.push(c);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs).
+fn peaks<L: FrequencyResponse + ?Sized>(l: &L, samples: &[Sample]) -> [Peak; 3] {
     let mut out = [Peak {
         omega: 0.0,
         magnitude: 0.0,
     }; 3];
+    let values: Vec<[f64; 3]> = samples.iter().map(|s| peak_quantities(s.l)).collect();
     for (k, peak) in out.iter_mut().enumerate() {
-        let (mut best_u, mut best) = (samples[0].0, samples[0].1[k]);
-        for &(u, q) in &samples {
-            if q[k] > best {
-                (best_u, best) = (u, q[k]);
+        let (mut best_u, mut best) = (samples[0].u, values[0][k]);
+        for (s, v) in samples.iter().zip(&values) {
+            if v[k] > best {
+                (best_u, best) = (s.u, v[k]);
             }
         }
         let threshold = best * 0.98;
@@ -231,20 +329,20 @@ fn peaks<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<[
         let f = |u: f64| peak_quantities(l.response(u.exp()))[k];
         let mut refined = (best_u, best);
         for i in 0..n {
-            let v = samples[i].1[k];
+            let v = values[i][k];
             let left = if i > 0 {
-                samples[i - 1].1[k]
+                values[i - 1][k]
             } else {
                 f64::NEG_INFINITY
             };
             let right = if i + 1 < n {
-                samples[i + 1].1[k]
+                values[i + 1][k]
             } else {
                 f64::NEG_INFINITY
             };
             if v >= threshold && v >= left && v >= right {
-                let a = samples[i.saturating_sub(1)].0;
-                let b = samples[(i + 1).min(n - 1)].0;
+                let a = samples[i.saturating_sub(1)].u;
+                let b = samples[(i + 1).min(n - 1)].u;
                 let (u, m) = golden_max(f, a, b);
                 if m > refined.1 {
                     refined = (u, m);
@@ -256,7 +354,7 @@ fn peaks<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<[
             magnitude: refined.1,
         };
     }
-    Ok(out)
+    out
 }
 
 #[cfg(test)]
@@ -301,6 +399,35 @@ mod tests {
             })
             .fold(0.0_f64, f64::max);
         assert_relative_eq!(m.ms.magnitude, dense, max_relative = 1e-8);
+    }
+
+    #[test]
+    fn crossings_are_the_grids() {
+        // The sample-based search gives the crossings of FrequencyGrid's (bit for bit).
+        let grid = FrequencyGrid::default();
+        for l in [
+            TransferFunction::new(&[1.0], &[1.0, 2.0, 1.0, 0.0]).unwrap(),
+            TransferFunction::new(&[25.0], &[1.0, 10.0, 10.0, 10.0]).unwrap(),
+            TransferFunction::new(&[3.0, 0.5, 4.0], &[1.0, 0.2, 3.0, 0.1, 0.0]).unwrap(),
+        ] {
+            let m = all_margins(
+                &l,
+                &grid,
+                MarginOptions {
+                    magnitude_floor: 0.0,
+                },
+            )
+            .unwrap();
+            assert_eq!(
+                m.phase_margins,
+                grid.gain_crossovers(&l).unwrap().as_slice()
+            );
+            assert_eq!(
+                m.gain_margins,
+                grid.phase_crossovers(&l).unwrap().as_slice()
+            );
+            assert!(!m.phase_margins.is_empty());
+        }
     }
 
     #[test]
