@@ -9,7 +9,9 @@
 //! disk margin α = 1/‖(S − T)/2‖∞, eqs. 8–11). These are the field's peak sensitivities; the
 //! paper's specs (d) and (e) ([`crate::LoopSpec`]) are half-line suprema and keep their names.
 //!
-//! Method: the crossings are found as in [`crate::analysis`] but without a capacity (a delayed
+//! Method: L is sampled once on the grid's points; the crossings are found from the samples by
+//! the method of [`crate::analysis`] (the same crossings, bit for bit, tested) but without a
+//! capacity (a delayed
 //! loop has infinitely many phase crossovers: those where |L| stays below
 //! [`MarginOptions::magnitude_floor`] over a grid step are not listed — their gain margins are
 //! larger than 1/floor). The peaks are taken from one sampling of the grid: every grid-local
