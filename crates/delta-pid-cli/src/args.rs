@@ -126,16 +126,24 @@ pub(crate) fn parse_list(s: &str) -> Result<Vec<f64>, String> {
 pub(crate) fn report_parse_error(err: &clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match err.kind() {
-        ErrorKind::DisplayHelp
-        | ErrorKind::DisplayVersion
-        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
             // Help output is not an error; clap prints it to stdout.
             let _ = err.print();
-            if err.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            }
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `delta-pid` (or a group) without a subcommand: a short usage line, not the help.
+            use clap::CommandFactory as _;
+            let names: Vec<String> = Cli::command()
+                .get_subcommands()
+                .map(|c| c.get_name().to_owned())
+                .filter(|n| n != "help")
+                .collect();
+            crate::error_line(&format!(
+                "a subcommand is needed: delta-pid <{}> [OPTIONS] (see delta-pid --help)",
+                names.join("|")
+            ));
+            ExitCode::from(2)
         }
         _ => {
             // clap renders "error: <message>\n  <details>\n\nUsage: ..."; keep the message and its
@@ -154,7 +162,7 @@ pub(crate) fn report_parse_error(err: &clap::Error) -> ExitCode {
             } else {
                 line
             };
-            eprintln!("error: {line} (see --help)");
+            crate::error_line(&format!("{line} (see --help)"));
             ExitCode::from(2)
         }
     }

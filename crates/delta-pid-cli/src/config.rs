@@ -23,6 +23,8 @@ use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, De, NelderMead, Pso
 use delta_pid::tuning::{GainBounds, SearchScale, TuningConfig};
 use serde::{Deserialize, Serialize};
 
+use crate::limits::{self, Estimate, LimitError, Name};
+
 /// A configuration file that cannot be read or used.
 #[derive(Debug, thiserror::Error)]
 pub(crate) enum ConfigError {
@@ -70,6 +72,43 @@ pub(crate) enum ConfigError {
         /// The rule.
         reason: &'static str,
     },
+    /// A size in the file, or the work, memory or output it asks for, is past a limit of
+    /// [`crate::limits`].
+    #[error(
+        "configuration{} = {}: {}",
+        location(Some(source.name.as_str()), *line),
+        source.value,
+        source.rule
+    )]
+    Limit {
+        /// 1-based line of the (first) field named, where it is written.
+        line: Option<usize>,
+        /// The limit.
+        #[source]
+        source: LimitError,
+    },
+    /// An array in the file has another length than its field takes (extra elements would be
+    /// dropped silently by the TOML reader).
+    #[error(
+        "configuration{}: has {found} elements, the field takes exactly {expected}",
+        location(Some(field), *line)
+    )]
+    Length {
+        /// The field as `section.key`.
+        field: String,
+        /// 1-based line of the array.
+        line: Option<usize>,
+        /// Elements the field takes.
+        expected: usize,
+        /// Elements written.
+        found: usize,
+    },
+}
+
+impl From<LimitError> for ConfigError {
+    fn from(source: LimitError) -> Self {
+        Self::Limit { line: None, source }
+    }
 }
 
 fn location(field: Option<&str>, line: Option<usize>) -> String {
@@ -336,6 +375,19 @@ impl Config {
             let offset = offset_of_field(doc.as_table(), field)?;
             Some(line_of_offset(text, offset))
         };
+        // Arrays of exact length: the reader drops extra elements (even of another type).
+        if let (Some(doc), Ok(toml::Value::Table(typed))) = (&doc, toml::Value::try_from(&config)) {
+            if let Some((field, offset, expected, found)) =
+                array_length_mismatch(doc.as_table(), &typed, "")
+            {
+                return Err(ConfigError::Length {
+                    field,
+                    line: Some(line_of_offset(text, offset)),
+                    expected,
+                    found,
+                });
+            }
+        }
         config.validate().map_err(|e| match e {
             ConfigError::Value { field, source, .. } => ConfigError::Value {
                 field,
@@ -347,14 +399,20 @@ impl Config {
                 line: line_of(field),
                 reason,
             },
+            ConfigError::Limit { source, .. } => ConfigError::Limit {
+                // A total names its drivers `a x b`: the line of the first written in the file.
+                line: source.name.as_str().split(" x ").find_map(line_of),
+                source,
+            },
             other => other,
         })?;
         Ok(config)
     }
 
-    /// Reads and parses a TOML file.
+    /// Reads and parses a TOML file: a regular file (never a FIFO, device or folder, which could
+    /// block or never end) of at most [`limits::MAX_CONFIG_BYTES`].
     pub(crate) fn from_file(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Read {
+        let text = read_capped(path).map_err(|source| ConfigError::Read {
             path: path.to_path_buf(),
             source,
         })?;
@@ -383,7 +441,27 @@ impl Config {
         if o.seeds == 0 {
             return Err(rule("optimizer.seeds", "must be at least 1"));
         }
-        self.tuning()?;
+        limits::count(
+            Name::field("optimizer.seeds"),
+            o.seeds,
+            1,
+            limits::MAX_SEEDS,
+        )?;
+        let tuning = self.tuning()?;
+        for (field, np) in [
+            ("optimizer.pso_de.population", o.pso_de.population()),
+            ("optimizer.pso.population", o.pso.population()),
+            ("optimizer.de.population", o.de.population()),
+        ] {
+            limits::count(Name::field(field), np as u64, 1, limits::MAX_POPULATION)?;
+        }
+        // The paper's controllers are analysed under the file's spec by every reproduction.
+        for gains in [
+            delta_pid::controllers::ROBUST_PID_EQ32,
+            delta_pid::tuning::BEST_KNOWN,
+        ] {
+            delta_pid::tuning::analyse(&gains, &self.spec).map_err(value("spec"))?;
+        }
         let sim = &self.simulation;
         positive("simulation.control_rate_hz", sim.control_rate_hz)?;
         positive("simulation.integration_step_s", sim.integration_step_s)?;
@@ -414,9 +492,117 @@ impl Config {
                 "must not precede robustness.disturbance_start_s",
             ));
         }
+        if !r.disturbance_end_s.is_finite() {
+            return Err(rule("robustness.disturbance_end_s", "must be finite"));
+        }
         positive("robustness.plant_mass_scale", r.plant_mass_scale)?;
         self.scenario(ScenarioKind::Robustness)?;
+        // The work of `tune` and of `reproduce` with this file.
+        self.tune_estimate(tuning.optimizer(), None, None)?
+            .check()?;
+        self.reproduce_estimate(None)?.check()?;
         Ok(())
+    }
+
+    /// The section of the file that holds the settings of `algorithm`'s kind.
+    fn section_of(algorithm: &AnyAlgorithm) -> &'static str {
+        match algorithm {
+            AnyAlgorithm::Pso(_) => "optimizer.pso.population",
+            AnyAlgorithm::De(_) => "optimizer.de.population",
+            AnyAlgorithm::PsoDe(_) => "optimizer.pso_de.population",
+            _ => "optimizer.algorithm",
+        }
+    }
+
+    /// The work of one `tune` run of `algorithm` with this file's generations; `population` and
+    /// `generations` are the flags' overrides (named as flags).
+    ///
+    /// # Errors
+    /// [`LimitError`] if a size is past its cap (the total is for the caller to check).
+    pub(crate) fn tune_estimate(
+        &self,
+        algorithm: AnyAlgorithm,
+        population: Option<usize>,
+        generations: Option<usize>,
+    ) -> Result<Estimate, LimitError> {
+        let np_name = Name::either(
+            population.is_some(),
+            "--population",
+            Self::section_of(&algorithm),
+        );
+        let g_name = Name::either(
+            generations.is_some(),
+            "--generations",
+            "optimizer.generations",
+        );
+        let np = match population {
+            Some(p) => Some(p as u64),
+            None => algorithm.population().map(|p| p as u64),
+        };
+        if let Some(np) = np {
+            limits::count(np_name.clone(), np, 1, limits::MAX_POPULATION)?;
+        }
+        let g = generations.unwrap_or(self.optimizer.generations) as u64;
+        limits::count(g_name.clone(), g, 1, limits::MAX_GENERATIONS)?;
+        Ok(Estimate::tuning(np, g).driven_by([np_name, g_name]))
+    }
+
+    /// The work, memory and output of `reproduce` with this file, `seeds` overriding
+    /// `optimizer.seeds` (`--seeds`): the study (three algorithms × seeds runs), six tracking runs
+    /// with their series, their CSV and SVG files.
+    ///
+    /// # Errors
+    /// [`LimitError`] if a size is past its cap (the total is for the caller to check).
+    pub(crate) fn reproduce_estimate(&self, seeds: Option<u64>) -> Result<Estimate, LimitError> {
+        let o = &self.optimizer;
+        let seeds_name = Name::either(seeds.is_some(), "--seeds", "optimizer.seeds");
+        let n = limits::count(
+            seeds_name.clone(),
+            seeds.unwrap_or(o.seeds),
+            1,
+            limits::MAX_SEEDS,
+        )?;
+        let mut total = Estimate::default();
+        for algorithm in o.study_algorithms() {
+            total = total.plus(self.tune_estimate(algorithm, None, None)?.times(n as f64));
+        }
+        let total = total.driven_by([seeds_name]);
+        let (ticks, substeps) = self.tracking_size()?;
+        let runs = 6.0;
+        let figures = 6.0;
+        let tracking = Estimate::tracking(ticks, substeps, true)
+            .times(runs)
+            .writes(ticks as f64 * (runs * limits::CSV_BYTES_PER_TICK))
+            .writes(ticks as f64 * figures * limits::SVG_BYTES_PER_TICK)
+            .driven_by([
+                Name::field("simulation.control_rate_hz"),
+                Name::field("simulation.integration_step_s"),
+            ]);
+        let mut total = total.plus(tracking);
+        // One figure's SVG text is held while it is written.
+        total.memory_bytes += ticks as f64 * limits::SVG_BYTES_PER_TICK;
+        Ok(total)
+    }
+
+    /// Controller ticks over the trajectory and RK4 substeps of this file's `[simulation]`,
+    /// checked against their caps.
+    ///
+    /// # Errors
+    /// [`LimitError`] naming `simulation.control_rate_hz` or `simulation.integration_step_s`.
+    pub(crate) fn tracking_size(&self) -> Result<(u64, u32), LimitError> {
+        let sim = &self.simulation;
+        let scenario = Scenario::nominal();
+        let ticks = limits::ticks(
+            Name::field("simulation.control_rate_hz"),
+            sim.control_rate_hz,
+            scenario.trajectory(),
+        )?;
+        let substeps = limits::substeps_of_step(
+            Name::field("simulation.integration_step_s"),
+            sim.control_rate_hz,
+            sim.integration_step_s,
+        )?;
+        Ok((ticks, substeps))
     }
 
     /// The tuning configuration: spec, bounds, population, generations, algorithm parameters,
@@ -445,8 +631,9 @@ impl Config {
         let nominal = self.robot.masses;
         let r = &self.robustness;
         let sim = &self.simulation;
-        let substeps = (1.0 / (sim.control_rate_hz * sim.integration_step_s)).round();
-        let timing = Timing::new(sim.control_rate_hz, substeps.max(1.0) as u32)
+        // Checked before the reference is sampled at the rate (it holds one point per tick).
+        let (_, substeps) = self.tracking_size()?;
+        let timing = Timing::new(sim.control_rate_hz, substeps)
             .map_err(value("simulation.control_rate_hz"))?;
         let mismatch = (r.plant_mass_scale - 1.0).abs() > 0.0;
         let base = match kind {
@@ -548,6 +735,83 @@ fn non_negative(field: &'static str, v: f64) -> Result<(), ConfigError> {
     } else {
         Err(rule(field, "must be finite and non-negative"))
     }
+}
+
+/// The text of the file at `path`: a regular file of at most [`limits::MAX_CONFIG_BYTES`].
+fn read_capped(path: &Path) -> std::io::Result<String> {
+    use std::io::Read as _;
+    let too_big = |len: u64| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!(
+                "is {len} bytes or more, past the limit of {} bytes of a configuration file",
+                limits::MAX_CONFIG_BYTES
+            ),
+        )
+    };
+    let not_regular = || {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "is not a regular file (a folder, FIFO or device); give a TOML file",
+        )
+    };
+    // Before opening: opening a FIFO blocks until a writer comes.
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    let file = std::fs::File::open(path)?;
+    let meta = file.metadata()?;
+    if !meta.is_file() {
+        return Err(not_regular());
+    }
+    if meta.len() > limits::MAX_CONFIG_BYTES {
+        return Err(too_big(meta.len()));
+    }
+    let mut bytes = Vec::new();
+    file.take(limits::MAX_CONFIG_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limits::MAX_CONFIG_BYTES {
+        return Err(too_big(bytes.len() as u64));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
+
+/// The first array of the document whose length differs from the same field's in `typed` (the
+/// configuration as read, serialised again): its dotted path, offset, expected and found lengths.
+fn array_length_mismatch(
+    table: &dyn toml_edit::TableLike,
+    typed: &toml::Table,
+    prefix: &str,
+) -> Option<(String, usize, usize, usize)> {
+    for (key, item) in table.iter() {
+        let path = if prefix.is_empty() {
+            key.to_string()
+        } else {
+            format!("{prefix}.{key}")
+        };
+        let Some(value) = typed.get(key) else {
+            continue;
+        };
+        if let (Some(inner), Some(inner_typed)) = (item.as_table_like(), value.as_table()) {
+            if let Some(found) = array_length_mismatch(inner, inner_typed, &path) {
+                return Some(found);
+            }
+            continue;
+        }
+        if let (Some(written), Some(read)) = (item.as_array(), value.as_array()) {
+            if written.len() != read.len() {
+                let at = item.span().map_or(0, |s| s.start);
+                return Some((path, at, read.len(), written.len()));
+            }
+        }
+    }
+    None
 }
 
 /// 1-based line of a byte offset.

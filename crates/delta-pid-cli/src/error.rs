@@ -48,6 +48,12 @@ pub(crate) enum CliError {
         /// What plotters reported.
         reason: String,
     },
+    /// A size or the estimated work, memory or output is past a limit (exit code 2).
+    #[error(transparent)]
+    Limit(#[from] crate::limits::LimitError),
+    /// Writing to stdout failed (exit code 1; a closed pipe is not an error, see `main`).
+    #[error("stdout: {0}")]
+    Stdout(#[source] std::io::Error),
 }
 
 impl From<ConfigError> for CliError {
@@ -60,8 +66,12 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 for a failure while running.
     pub(crate) fn exit_code(&self) -> u8 {
         match self {
-            Self::Invalid(_) | Self::Flag { .. } | Self::Config(_) | Self::Usage(_) => 2,
-            Self::Failed(_) | Self::Io { .. } | Self::Figure { .. } => 1,
+            Self::Invalid(_)
+            | Self::Flag { .. }
+            | Self::Config(_)
+            | Self::Usage(_)
+            | Self::Limit(_) => 2,
+            Self::Failed(_) | Self::Io { .. } | Self::Figure { .. } | Self::Stdout(_) => 1,
         }
     }
 

@@ -43,9 +43,8 @@ pub(crate) struct ConfigArgs {
 /// `delta-pid reproduce`.
 pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let config = Config::load(args.config.as_deref())?;
-    if args.seeds == Some(0) {
-        return Err(CliError::Usage("--seeds must be at least 1".into()));
-    }
+    // Limits (crate::limits), before anything grows with the numbers.
+    config.reproduce_estimate(args.seeds)?.check()?;
     let plan = config.plan(args.seeds)?;
     // Refuse an unwritable output before any work.
     std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
@@ -76,7 +75,17 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let result = plan.run(&mut on_stage);
     let written = result
         .map_err(|e| match e {
-            // No feasible controller among the seeds: the user's settings.
+            // No feasible controller among the seeds: the user's spec and bounds (or too few
+            // seeds), named as such.
+            delta_pid::Error::InvalidParameter {
+                name: "seeds",
+                value,
+                reason,
+            } => CliError::Usage(format!(
+                "[spec] with [bounds]: {reason} in {value} seeds per algorithm; the specs may \
+                 be infeasible within the bounds (widen [bounds], relax [spec] or give more \
+                 --seeds)"
+            )),
             e @ delta_pid::Error::InvalidParameter { .. } => CliError::Invalid(e),
             other => CliError::Failed(other),
         })

@@ -8,6 +8,7 @@ use serde_json::json;
 use crate::Output;
 use crate::args::{ConfigArg, parallel_pid, parse_list, standard_pid};
 use crate::error::CliError;
+use crate::limits::Name;
 
 /// Which controller closes the loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -157,13 +158,34 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
     if args.no_disturbance {
         s = s.with_disturbance(None);
     }
+    let t = s.timing();
+    let (rate, substeps) = (
+        args.control_rate.unwrap_or(t.control_rate()),
+        args.substeps.unwrap_or(t.substeps()),
+    );
+    // Limits (crate::limits), before the reference is resampled at the rate.
+    crate::limits::check_simulation(
+        &s,
+        (
+            Name::either(
+                args.control_rate.is_some(),
+                "--control-rate",
+                "simulation.control_rate_hz",
+            ),
+            rate,
+        ),
+        (
+            Name::either(
+                args.substeps.is_some(),
+                "--substeps",
+                "simulation.integration_step_s",
+            ),
+            substeps,
+        ),
+        args.csv.is_some(),
+    )?;
     if args.control_rate.is_some() || args.substeps.is_some() {
-        let t = s.timing();
-        let timing = Timing::new(
-            args.control_rate.unwrap_or(t.control_rate()),
-            args.substeps.unwrap_or(t.substeps()),
-        )
-        .map_err(CliError::invalid)?;
+        let timing = Timing::new(rate, substeps).map_err(CliError::invalid)?;
         s = s.with_timing(timing).map_err(CliError::invalid)?;
     }
     if args.feedforward {

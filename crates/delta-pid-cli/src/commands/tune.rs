@@ -60,6 +60,14 @@ fn constraints_name(c: Option<ConstraintHandling>) -> Option<&'static str> {
 /// `delta-pid tune`.
 pub(crate) fn run(args: &TuneArgs) -> Output {
     let mut file = args.config.load()?;
+    // Limits (crate::limits), before anything grows with the numbers.
+    let named = args.algorithm.map(|a| file.optimizer.settings_of(a));
+    file.tune_estimate(
+        named.map_or_else(|| file.optimizer.chosen(), Ok)?,
+        args.population,
+        args.generations,
+    )?
+    .check()?;
     let o = &mut file.optimizer;
     o.generations = args.generations.unwrap_or(o.generations);
     o.scale = args.scale.unwrap_or(o.scale);
