@@ -10,6 +10,7 @@
 //! line on stderr, code 1. Nothing ever panics on a write.
 
 mod args;
+mod atomic;
 mod commands;
 mod config;
 mod error;

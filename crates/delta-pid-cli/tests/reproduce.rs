@@ -121,7 +121,8 @@ fn reproduce_refuses_an_unwritable_output_before_any_work() {
     let file = temp("not-a-folder");
     std::fs::write(&file, "not a folder").unwrap();
     let out = run(&["reproduce", "--out", file.to_str().unwrap(), "--quiet"]);
-    assert_eq!(out.status.code(), Some(1));
+    // A file where the folder should be is the user's input (exit 2), refused before any work.
+    assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains(file.to_str().unwrap()), "{stderr}");

@@ -167,9 +167,10 @@ fn csv_is_written_with_a_header_and_one_row_per_tick() {
     assert_eq!(last.len(), 19);
     approx::assert_relative_eq!(last[0], 12.0, epsilon = 1e-12);
     std::fs::remove_dir_all(&dir).unwrap();
-    // An unwritable file is a failure while running: exit 1, one line, nothing on stdout.
+    // A file in a folder that does not exist is the user's input, refused before the run:
+    // exit 2, one line naming --csv, nothing on stdout.
     let out = run(&["simulate", "--csv", "/nonexistent-dir/x/series.csv"]);
-    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
     assert_eq!(
         String::from_utf8(out.stderr)

@@ -46,8 +46,8 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     // Limits (crate::limits), before anything grows with the numbers.
     config.reproduce_estimate(args.seeds)?.check()?;
     let plan = config.plan(args.seeds)?;
-    // Refuse an unwritable output before any work.
-    std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
+    // Refuse a bad or unwritable output before any work; written whole or not at all.
+    let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -91,10 +91,11 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         })
         .and_then(|r| {
             bar.set_message("writing figures, CSV, results.json, report.md");
-            write_report(&r, &args.out)
+            write_report(&r, staged.path())
         });
     bar.finish_and_clear();
     let files = written?;
+    staged.commit()?;
     let mut out = format!(
         "wrote {} files to {} in {:.1} s:\n",
         files.len(),

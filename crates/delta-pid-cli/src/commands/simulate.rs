@@ -7,6 +7,7 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, parallel_pid, parse_list, standard_pid};
+use crate::atomic::StagedFile;
 use crate::error::CliError;
 use crate::limits::Name;
 
@@ -198,9 +199,15 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
 pub(crate) fn run(args: &SimulateArgs) -> Output {
     let controller = controller(args)?;
     let scenario = scenario(args)?;
+    // A bad --csv is refused before the run; the file appears whole or not at all.
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| StagedFile::begin("--csv", p))
+        .transpose()?;
     let result = scenario.run(&controller).map_err(CliError::failed)?;
-    if let (Some(path), Some(series)) = (&args.csv, &result.series) {
-        crate::report::save_csv(series, path)?;
+    if let (Some(csv), Some(series)) = (csv, &result.series) {
+        csv.commit(|w| series.write_csv(w))?;
     }
     let m = &result.metrics;
     if args.json {
