@@ -97,6 +97,24 @@ pub(crate) fn parallel_pid([kp, ki, kd, tf]: [f64; 4]) -> Result<ParallelPid, Cl
     })
 }
 
+/// A library refusal of the value of `flag` (as the user wrote it): bad input naming the flag.
+pub(crate) fn flag_error<E: Into<delta_pid::Error>>(flag: &str) -> impl FnOnce(E) -> CliError {
+    let flag = flag.to_owned();
+    move |e| CliError::Flag {
+        flag,
+        source: e.into(),
+    }
+}
+
+/// Parses the command line. Every subcommand takes negative numbers as values (`--seeds -1` is
+/// refused as a bad value of `--seeds`, not as an unknown flag `-1`), including those added later.
+pub(crate) fn parse() -> Result<Cli, clap::Error> {
+    use clap::{CommandFactory as _, FromArgMatches as _};
+    let command = Cli::command().mut_subcommands(|c| c.allow_negative_numbers(true));
+    let matches = command.try_get_matches()?;
+    Cli::from_arg_matches(&matches)
+}
+
 /// Parses `a,b,c` into three finite numbers.
 pub(crate) fn parse_triple(s: &str) -> Result<[f64; 3], String> {
     let v = parse_list(s)?;

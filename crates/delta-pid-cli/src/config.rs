@@ -396,7 +396,8 @@ impl Config {
             },
             ConfigError::Rule { field, reason, .. } => ConfigError::Rule {
                 field,
-                line: line_of(field),
+                // A rule between two fields: the line of the other one if only it is written.
+                line: line_of(field).or_else(|| related_field(field).and_then(line_of)),
                 reason,
             },
             ConfigError::Limit { source, .. } => ConfigError::Limit {
@@ -455,12 +456,25 @@ impl Config {
         ] {
             limits::count(Name::field(field), np as u64, 1, limits::MAX_POPULATION)?;
         }
+        // Every cost evaluation sweeps the spec's frequency grid.
+        let grid = self.spec.grid();
+        limits::grid_points(
+            Name::field("spec.grid.points_per_decade"),
+            grid.omega_min(),
+            grid.omega_max(),
+            grid.points_per_decade(),
+        )?;
         // The paper's controllers are analysed under the file's spec by every reproduction.
+        let spec_field = if grid == LoopSpec::paper().grid() {
+            "spec"
+        } else {
+            "spec.grid"
+        };
         for gains in [
             delta_pid::controllers::ROBUST_PID_EQ32,
             delta_pid::tuning::BEST_KNOWN,
         ] {
-            delta_pid::tuning::analyse(&gains, &self.spec).map_err(value("spec"))?;
+            delta_pid::tuning::analyse(&gains, &self.spec).map_err(value(spec_field))?;
         }
         let sim = &self.simulation;
         positive("simulation.control_rate_hz", sim.control_rate_hz)?;
@@ -468,7 +482,7 @@ impl Config {
         if sim.integration_step_s > 1.0 / sim.control_rate_hz * (1.0 + 1e-12) {
             return Err(rule(
                 "simulation.integration_step_s",
-                "must not exceed the control period",
+                "must not exceed the control period 1/simulation.control_rate_hz",
             ));
         }
         let r = &self.robustness;
@@ -544,7 +558,17 @@ impl Config {
         }
         let g = generations.unwrap_or(self.optimizer.generations) as u64;
         limits::count(g_name.clone(), g, 1, limits::MAX_GENERATIONS)?;
-        Ok(Estimate::tuning(np, g).driven_by([np_name, g_name]))
+        let grid = self.spec.grid();
+        let points = limits::grid_points(
+            Name::field("spec.grid.points_per_decade"),
+            grid.omega_min(),
+            grid.omega_max(),
+            grid.points_per_decade(),
+        )?;
+        // An evaluation's cost grows with the grid (the paper's: 400 points).
+        let mut e = Estimate::tuning(np, g);
+        e.evaluations *= (points as f64 / limits::PAPER_GRID_POINTS).max(1.0);
+        Ok(e.driven_by([np_name, g_name]))
     }
 
     /// The work, memory and output of `reproduce` with this file, `seeds` overriding
@@ -734,6 +758,15 @@ fn non_negative(field: &'static str, v: f64) -> Result<(), ConfigError> {
         Ok(())
     } else {
         Err(rule(field, "must be finite and non-negative"))
+    }
+}
+
+/// The other field of a rule between two fields.
+fn related_field(field: &str) -> Option<&'static str> {
+    match field {
+        "simulation.integration_step_s" => Some("simulation.control_rate_hz"),
+        "robustness.disturbance_end_s" => Some("robustness.disturbance_start_s"),
+        _ => None,
     }
 }
 

@@ -14,6 +14,7 @@
 //! | RK4 steps of a command | [`MAX_RK4_STEPS`] = 10⁸ | about 13 min at 7.5 µs each |
 //! | memory estimate of a command | [`MAX_MEMORY_BYTES`] = 1 GiB | |
 //! | bytes a command writes | [`MAX_OUTPUT_BYTES`] = 1 GiB | |
+//! | frequency grid of the specs | [`MAX_GRID_POINTS`] = 100 000 | 250 × the paper's 400; every evaluation sweeps it |
 //! | a configuration file | [`MAX_CONFIG_BYTES`] = 1 MiB | read only from a regular file |
 //!
 //! A size past its cap, or a command whose [`Estimate`] passes a cap, is bad input (exit 2) with
@@ -64,10 +65,16 @@ pub(crate) const MAX_RK4_STEPS: f64 = 1e8;
 pub(crate) const MAX_MEMORY_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 /// Most bytes one command writes.
 pub(crate) const MAX_OUTPUT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
+/// Most points of the frequency grid of the specs (`spec.grid`), swept by every cost evaluation.
+pub(crate) const MAX_GRID_POINTS: u64 = 100_000;
+/// The paper's grid: 10 decades at 40 points (an evaluation's cost is measured there).
+pub(crate) const PAPER_GRID_POINTS: f64 = 400.0;
 /// Largest configuration file.
 pub(crate) const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
 
-/// Reference point per tick (time, θd, θ̇d, θ̈d, Xd: 13 f64).
+/// Reference point per tick (time, θd, θ̇d, θ̈d, Xd: 13 f64). Sampling it peaks at twice that (the
+/// points are collected, then moved into their shared slice): measured 415 MB peak RSS for
+/// `simulate --control-rate 166666` (2 000 001 ticks).
 pub(crate) const REFERENCE_BYTES_PER_TICK: f64 = 104.0;
 /// Time-series row per tick (time and six 3-vectors: 19 f64).
 pub(crate) const SERIES_BYTES_PER_TICK: f64 = 152.0;
@@ -218,6 +225,34 @@ pub(crate) fn check_simulation(
         .check()
 }
 
+/// The points of a frequency grid over [`omega_min`, `omega_max`] at `points_per_decade`,
+/// checked against [`MAX_GRID_POINTS`].
+///
+/// # Errors
+/// [`LimitError`] naming `name` (the points per decade as the user wrote them).
+pub(crate) fn grid_points(
+    name: Name,
+    omega_min: f64,
+    omega_max: f64,
+    points_per_decade: u32,
+) -> Result<u64, LimitError> {
+    let n = (omega_max / omega_min).log10() * f64::from(points_per_decade) + 1.0;
+    if n.is_finite() && n <= MAX_GRID_POINTS as f64 {
+        Ok(n.ceil() as u64)
+    } else {
+        Err(LimitError {
+            name,
+            value: points_per_decade.to_string(),
+            rule: format!(
+                "gives {} frequency points over [{}, {}] rad/s, more than {MAX_GRID_POINTS}",
+                show(n),
+                show(omega_min),
+                show(omega_max)
+            ),
+        })
+    }
+}
+
 /// RK4 substeps per controller period from an integration step: `round(1/(rate·step))`, at least
 /// 1, checked against [`MAX_SUBSTEPS`].
 ///
@@ -276,8 +311,15 @@ impl Estimate {
         let n = ticks as f64;
         Self {
             rk4_steps: n * f64::from(substeps),
+            // The reference, plus its copy while it is sampled or the series, whichever is more
+            // (measured: 255 MB peak RSS with --csv at 1 000 001 ticks, 415 MB without at 2 000 001).
             memory_bytes: n
-                * (REFERENCE_BYTES_PER_TICK + if series { SERIES_BYTES_PER_TICK } else { 0.0 }),
+                * (REFERENCE_BYTES_PER_TICK
+                    + if series {
+                        SERIES_BYTES_PER_TICK
+                    } else {
+                        REFERENCE_BYTES_PER_TICK
+                    }),
             ..Self::default()
         }
     }

@@ -7,7 +7,8 @@
 //! Writing the result to stdout: a closed pipe (`delta-pid ... | head -c0`) is the reader's
 //! choice and ends the program quietly with code 0, as `cat` and `grep` behave when SIGPIPE is
 //! ignored; any other write error (`>/dev/full`: no space left) is a failure while running: one
-//! line on stderr, code 1. Nothing ever panics on a write.
+//! line on stderr, code 1. A closed stdout (`>&-`) counts as a closed pipe (Rust's standard
+//! library drops writes to a closed standard stream). Nothing ever panics on a write.
 
 mod args;
 mod atomic;
@@ -19,13 +20,11 @@ mod report;
 
 use std::process::ExitCode;
 
-use clap::Parser;
-
-use crate::args::{Cli, Command};
+use crate::args::Command;
 use crate::error::CliError;
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match args::parse() {
         Ok(cli) => cli,
         Err(err) => return args::report_parse_error(&err),
     };

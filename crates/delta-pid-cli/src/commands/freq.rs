@@ -8,7 +8,7 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, standard_pid};
-use crate::error::CliError;
+use crate::limits::show;
 
 /// Arguments of `freq`.
 #[derive(Debug, Args)]
@@ -39,7 +39,13 @@ pub(crate) struct FreqArgs {
 pub(crate) fn run(args: &FreqArgs) -> Output {
     let gains = standard_pid(args.kp, args.ti, args.td, args.tf)?;
     let spec = args.config.load()?.spec;
-    let r = analyse(&gains, &spec).map_err(CliError::invalid)?;
+    let r = analyse(&gains, &spec).map_err(crate::args::flag_error(&format!(
+        "the controller --kp {} --ti {} --td {} --tf {}",
+        show(args.kp),
+        show(args.ti),
+        show(args.td),
+        args.tf.map_or_else(|| "(eq. 23)".to_owned(), show)
+    )))?;
     if args.json {
         return Ok(format!("{}\n", report_json(&gains, &r)));
     }

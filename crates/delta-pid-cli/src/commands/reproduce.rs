@@ -87,6 +87,14 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
                  --seeds)"
             )),
             e @ delta_pid::Error::InvalidParameter { .. } => CliError::Invalid(e),
+            // The tracking of Table III fails only for the file's robot, timing or scenario (the
+            // paper's never does): the user's input, not a failure of the program.
+            e @ (delta_pid::Error::Simulation(_) | delta_pid::Error::Control(_)) => {
+                CliError::Usage(format!(
+                    "the tracking of Table III with the configuration's [robot], [simulation] \
+                     and [robustness] fails: {e}"
+                ))
+            }
             other => CliError::Failed(other),
         })
         .and_then(|r| {

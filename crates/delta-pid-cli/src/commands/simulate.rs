@@ -145,7 +145,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
             .robot
             .masses
             .with_load_mass(kg)
-            .map_err(CliError::invalid)?;
+            .map_err(crate::args::flag_error("--plant-load-mass"))?;
         s = s.with_plant_parameters(plant);
     }
     if let Some(seed) = args.seed {
@@ -154,7 +154,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
     if let Some(deg) = args.noise_deg {
         s = s
             .with_noise_amplitude(deg.to_radians())
-            .map_err(CliError::invalid)?;
+            .map_err(crate::args::flag_error("--noise-deg"))?;
     }
     if args.no_disturbance {
         s = s.with_disturbance(None);
