@@ -459,7 +459,7 @@ impl Config {
         // Every cost evaluation sweeps the spec's frequency grid.
         let grid = self.spec.grid();
         limits::grid_points(
-            Name::field("spec.grid.points_per_decade"),
+            Name::field("spec.grid"),
             grid.omega_min(),
             grid.omega_max(),
             grid.points_per_decade(),
@@ -560,7 +560,7 @@ impl Config {
         limits::count(g_name.clone(), g, 1, limits::MAX_GENERATIONS)?;
         let grid = self.spec.grid();
         let points = limits::grid_points(
-            Name::field("spec.grid.points_per_decade"),
+            Name::field("spec.grid"),
             grid.omega_min(),
             grid.omega_max(),
             grid.points_per_decade(),

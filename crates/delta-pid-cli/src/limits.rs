@@ -229,25 +229,28 @@ pub(crate) fn check_simulation(
 /// checked against [`MAX_GRID_POINTS`].
 ///
 /// # Errors
-/// [`LimitError`] naming `name` (the points per decade as the user wrote them).
+/// [`LimitError`] naming `name` (the grid as the user wrote it).
 pub(crate) fn grid_points(
     name: Name,
     omega_min: f64,
     omega_max: f64,
     points_per_decade: u32,
 ) -> Result<u64, LimitError> {
-    let n = (omega_max / omega_min).log10() * f64::from(points_per_decade) + 1.0;
+    // log10 of each end (not of the ratio, which overflows for 1e308 / 1e-4).
+    let n = (omega_max.log10() - omega_min.log10()) * f64::from(points_per_decade) + 1.0;
     if n.is_finite() && n <= MAX_GRID_POINTS as f64 {
         Ok(n.ceil() as u64)
     } else {
         Err(LimitError {
             name,
-            value: points_per_decade.to_string(),
-            rule: format!(
-                "gives {} frequency points over [{}, {}] rad/s, more than {MAX_GRID_POINTS}",
-                show(n),
+            value: format!(
+                "[{}, {}] rad/s at {points_per_decade} points per decade",
                 show(omega_min),
                 show(omega_max)
+            ),
+            rule: format!(
+                "gives {} frequency points, more than {MAX_GRID_POINTS}",
+                show(n)
             ),
         })
     }

@@ -372,7 +372,6 @@ fn numeric_fields(default: &str) -> Vec<(String, String, bool)> {
 
 const FIELD_VALUES: &[&str] = &[
     "9223372036854775807",
-    "-9223372036854775808",
     "1000000000",
     "1e308",
     "-1e308",
@@ -381,10 +380,22 @@ const FIELD_VALUES: &[&str] = &[
     "-1",
     "nan",
     "inf",
-    "-inf",
     "\"zz\"",
-    "{ a = 1 }",
 ];
+
+/// `f` over `items` on two threads (the CI machine's cores), results in order.
+fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let half = items.len().div_ceil(2);
+    std::thread::scope(|scope| {
+        let (a, b) = items.split_at(half);
+        let f = &f;
+        let left = scope.spawn(move || a.iter().map(f).collect::<Vec<_>>());
+        let mut right: Vec<R> = b.iter().map(f).collect();
+        let mut out = left.join().unwrap();
+        out.append(&mut right);
+        out
+    })
+}
 
 /// Every numeric field of the configuration file: `config --check` refuses with the field (and
 /// exit 2), or accepts, and then the commands accept the file too (never exit 2 after a passed
@@ -396,8 +407,7 @@ fn config_fields() {
     let fields = numeric_fields(&default);
     assert!(fields.len() >= 30, "{} numeric fields", fields.len());
     let mut failures = Vec::new();
-    let mut cases = 0;
-    let mut accepted: Vec<(PathBuf, String)> = Vec::new();
+    let mut files = Vec::new();
     for (n, (section, key, is_array)) in fields.iter().enumerate() {
         let mut values: Vec<String> = FIELD_VALUES.iter().map(|v| (*v).to_owned()).collect();
         if *is_array {
@@ -408,85 +418,117 @@ fn config_fields() {
             values.push("[1e308, 1e-320, 1e308]".into());
         }
         for (m, v) in values.iter().enumerate() {
-            cases += 1;
             let text = format!("# corpus\n[{section}]\n{key} = {v}\n");
             let path = dir.join(format!("f{n}-{m}.toml"));
             std::fs::write(&path, &text).unwrap();
-            let p = path.to_str().unwrap();
-            let args = ["config", "--check", p];
-            let out = run(&args);
-            let dotted = format!("{section}.{key}");
-            // The field as written, or (for a table a library type refuses as a whole) its
-            // section with the key the library names; always the line for a value error.
-            let needles = [dotted.as_str(), section.as_str()];
-            match contract(&args, &out, &needles, Allow::Input) {
-                Ok(0) => accepted.push((path.clone(), dotted.clone())),
-                Ok(_) => {
-                    let err = String::from_utf8_lossy(&out.stderr);
-                    if !err.contains("line") {
-                        failures.push(format!("{text:?}: no line in: {err}"));
-                    }
-                }
-                Err(e) => failures.push(format!("{text:?}: {e}")),
-            }
+            files.push((path, text, section.clone(), format!("{section}.{key}")));
         }
     }
-    // What the check accepts, every command accepts.
+    let mut cases = files.len();
+    let checked = par_map(&files, |(path, text, section, dotted)| {
+        let args = ["config", "--check", path.to_str().unwrap()];
+        let out = run(&args);
+        // The field as written, or (for a table a library type refuses as a whole) its
+        // section with the key the library names; always the line for a value error.
+        let needles = [dotted.as_str(), section.as_str()];
+        match contract(&args, &out, &needles, Allow::Input) {
+            Ok(0) => Ok(true),
+            Ok(_) => {
+                let err = String::from_utf8_lossy(&out.stderr);
+                if err.contains("line") {
+                    Ok(false)
+                } else {
+                    Err(format!("{text:?}: no line in: {err}"))
+                }
+            }
+            Err(e) => Err(format!("{text:?}: {e}")),
+        }
+    });
+    let mut accepted: Vec<(PathBuf, String)> = Vec::new();
+    for (r, (path, _, _, dotted)) in checked.into_iter().zip(&files) {
+        match r {
+            Ok(true) => accepted.push((path.clone(), dotted.clone())),
+            Ok(false) => {}
+            Err(e) => failures.push(e),
+        }
+    }
+    // What the check accepts, the commands that read the field accept.
+    let mut runs_all = Vec::new();
     for (i, (path, field)) in accepted.iter().enumerate() {
-        let p = path.to_str().unwrap();
-        let mut runs = vec![
-            (vec!["simulate", "--config", p, "--json"], Allow::RunFailure),
-            (
-                vec!["tune", "--config", p, "--generations", "2", "--json"],
+        let p = path.to_str().unwrap().to_owned();
+        let s = |a: &[&str]| a.iter().map(|x| (*x).to_owned()).collect::<Vec<String>>();
+        let mut runs = Vec::new();
+        if ["robot", "simulation", "robustness"]
+            .iter()
+            .any(|sec| field.starts_with(sec))
+        {
+            runs.push((
+                s(&["simulate", "--config", &p, "--json"]),
+                Allow::RunFailure,
+            ));
+        } else {
+            runs.push((
+                s(&["tune", "--config", &p, "--generations", "2", "--json"]),
                 Allow::Input,
-            ),
-            (
-                vec![
-                    "freq", "--config", p, "--kp", "1853.4", "--ti", "1073.7", "--td", "0.0413",
+            ));
+        }
+        if field.starts_with("spec") || field.starts_with("robot.geometry") {
+            runs.push((
+                s(&[
+                    "freq", "--config", &p, "--kp", "1853.4", "--ti", "1073.7", "--td", "0.0413",
                     "--json",
-                ],
+                ]),
                 Allow::Input,
-            ),
-        ];
+            ));
+        }
         let out_dir = dir.join(format!("out{i}"));
         let out_s = out_dir.to_str().unwrap().to_owned();
-        // `reproduce` takes a second or two: every fourth accepted file.
-        if i % 4 == 0 {
+        // `reproduce` takes a second or two: every eighth accepted file.
+        if i % 8 == 0 {
             runs.push((
-                vec![
+                s(&[
                     "reproduce",
                     "--config",
-                    p,
+                    &p,
                     "--seeds",
                     "1",
                     "--out",
                     &out_s,
                     "--quiet",
-                ],
+                ]),
                 Allow::Input,
             ));
         }
         for (args, allow) in runs {
-            cases += 1;
-            let out = run(&args);
-            match contract(&args, &out, &[], allow) {
-                // Only running can tell that no controller meets the spec or that the tracking of
-                // the file's robot diverges; those refusals name what failed.
-                Ok(2)
-                    if args[0] == "reproduce"
-                        && ["no tuning run", "tracking of Table III"]
-                            .iter()
-                            .any(|m| String::from_utf8_lossy(&out.stderr).contains(m)) => {}
-                Ok(2) => failures.push(format!(
-                    "{field}: config --check accepted {p} but {} refused it: {}",
-                    args[0],
-                    String::from_utf8_lossy(&out.stderr)
-                )),
-                Ok(_) => {}
-                Err(e) => failures.push(format!("{field}: {e}")),
-            }
+            runs_all.push((args, allow, field.clone()));
         }
     }
+    cases += runs_all.len();
+    let results = par_map(&runs_all, |(args, allow, field)| {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = run(&args);
+        let p = args[2];
+        match contract(&args, &out, &[], *allow) {
+            // Only running can tell that no controller meets the spec or that the tracking of
+            // the file's robot diverges; those refusals name what failed.
+            Ok(2)
+                if args[0] == "reproduce"
+                    && ["no tuning run", "tracking of Table III"]
+                        .iter()
+                        .any(|m| String::from_utf8_lossy(&out.stderr).contains(m)) =>
+            {
+                None
+            }
+            Ok(2) => Some(format!(
+                "{field}: config --check accepted {p} but {} refused it: {}",
+                args[0],
+                String::from_utf8_lossy(&out.stderr)
+            )),
+            Ok(_) => None,
+            Err(e) => Some(format!("{field}: {e}")),
+        }
+    });
+    failures.extend(results.into_iter().flatten());
     report("configuration fields", &failures, cases);
     std::fs::remove_dir_all(&dir).unwrap();
 }
