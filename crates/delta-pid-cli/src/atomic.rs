@@ -130,6 +130,26 @@ impl StagedDir {
         &self.staging
     }
 
+    /// `err` about a staged file, about the file as the user will know it (`DIR/report.md`, not
+    /// the staging folder's name).
+    pub(crate) fn in_target(&self, err: CliError) -> CliError {
+        let moved = |path: PathBuf| match path.strip_prefix(&self.staging) {
+            Ok(rel) => self.target.join(rel),
+            Err(_) => path,
+        };
+        match err {
+            CliError::Io { path, source } => CliError::Io {
+                path: moved(path),
+                source,
+            },
+            CliError::Figure { path, reason } => CliError::Figure {
+                path: moved(path),
+                reason,
+            },
+            other => other,
+        }
+    }
+
     /// Moves the finished folder into place (see the module docs).
     pub(crate) fn commit(mut self) -> Result<(), CliError> {
         let lock_path = sibling_lock(&self.target);

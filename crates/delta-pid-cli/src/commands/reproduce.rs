@@ -102,7 +102,7 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
             write_report(&r, staged.path())
         });
     bar.finish_and_clear();
-    let files = written?;
+    let files = written.map_err(|e| staged.in_target(e))?;
     staged.commit()?;
     let mut out = format!(
         "wrote {} files to {} in {:.1} s:\n",
