@@ -97,6 +97,24 @@ pub(crate) fn parallel_pid([kp, ki, kd, tf]: [f64; 4]) -> Result<ParallelPid, Cl
     })
 }
 
+/// A library refusal of the value of `flag` (as the user wrote it): bad input naming the flag.
+pub(crate) fn flag_error<E: Into<delta_pid::Error>>(flag: &str) -> impl FnOnce(E) -> CliError {
+    let flag = flag.to_owned();
+    move |e| CliError::Flag {
+        flag,
+        source: e.into(),
+    }
+}
+
+/// Parses the command line. Every subcommand takes negative numbers as values (`--seeds -1` is
+/// refused as a bad value of `--seeds`, not as an unknown flag `-1`), including those added later.
+pub(crate) fn parse() -> Result<Cli, clap::Error> {
+    use clap::{CommandFactory as _, FromArgMatches as _};
+    let command = Cli::command().mut_subcommands(|c| c.allow_negative_numbers(true));
+    let matches = command.try_get_matches()?;
+    Cli::from_arg_matches(&matches)
+}
+
 /// Parses `a,b,c` into three finite numbers.
 pub(crate) fn parse_triple(s: &str) -> Result<[f64; 3], String> {
     let v = parse_list(s)?;
@@ -146,16 +164,24 @@ pub(crate) fn parse_plant(
 pub(crate) fn report_parse_error(err: &clap::Error) -> ExitCode {
     use clap::error::ErrorKind;
     match err.kind() {
-        ErrorKind::DisplayHelp
-        | ErrorKind::DisplayVersion
-        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
             // Help output is not an error; clap prints it to stdout.
             let _ = err.print();
-            if err.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            }
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            // `delta-pid` (or a group) without a subcommand: a short usage line, not the help.
+            use clap::CommandFactory as _;
+            let names: Vec<String> = Cli::command()
+                .get_subcommands()
+                .map(|c| c.get_name().to_owned())
+                .filter(|n| n != "help")
+                .collect();
+            crate::error_line(&format!(
+                "a subcommand is needed: delta-pid <{}> [OPTIONS] (see delta-pid --help)",
+                names.join("|")
+            ));
+            ExitCode::from(2)
         }
         _ => {
             // clap renders "error: <message>\n  <details>\n\nUsage: ..."; keep the message and its
@@ -174,7 +200,7 @@ pub(crate) fn report_parse_error(err: &clap::Error) -> ExitCode {
             } else {
                 line
             };
-            eprintln!("error: {line} (see --help)");
+            crate::error_line(&format!("{line} (see --help)"));
             ExitCode::from(2)
         }
     }

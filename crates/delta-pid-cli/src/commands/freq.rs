@@ -16,6 +16,7 @@ use serde_json::json;
 use crate::Output;
 use crate::args::{ConfigArg, parse_plant, standard_pid};
 use crate::error::CliError;
+use crate::limits::show;
 
 /// Arguments of `freq`.
 #[derive(Debug, Args)]
@@ -126,7 +127,13 @@ fn analyse_any(
     }
     match plant {
         None if args.delay.is_none() => {
-            let report = analyse(gains, spec).map_err(CliError::invalid)?;
+            let report = analyse(gains, spec).map_err(crate::args::flag_error(&format!(
+                "the controller --kp {} --ti {} --td {} --tf {}",
+                show(args.kp),
+                show(args.ti),
+                show(args.td),
+                args.tf.map_or_else(|| "(eq. 23)".to_owned(), show)
+            )))?;
             let l = Series::new(*gains, DoubleIntegrator);
             Ok(Analysis {
                 report: Some(report),

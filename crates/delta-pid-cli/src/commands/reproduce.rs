@@ -43,12 +43,11 @@ pub(crate) struct ConfigArgs {
 /// `delta-pid reproduce`.
 pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let config = Config::load(args.config.as_deref())?;
-    if args.seeds == Some(0) {
-        return Err(CliError::Usage("--seeds must be at least 1".into()));
-    }
+    // Limits (crate::limits), before anything grows with the numbers.
+    config.reproduce_estimate(args.seeds)?.check()?;
     let plan = config.plan(args.seeds)?;
-    // Refuse an unwritable output before any work.
-    std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
+    // Refuse a bad or unwritable output before any work; written whole or not at all.
+    let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
@@ -76,16 +75,35 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let result = plan.run(&mut on_stage);
     let written = result
         .map_err(|e| match e {
-            // No feasible controller among the seeds: the user's settings.
+            // No feasible controller among the seeds: the user's spec and bounds (or too few
+            // seeds), named as such.
+            delta_pid::Error::InvalidParameter {
+                name: "seeds",
+                value,
+                reason,
+            } => CliError::Usage(format!(
+                "[spec] with [bounds]: {reason} in {value} seeds per algorithm; the specs may \
+                 be infeasible within the bounds (widen [bounds], relax [spec] or give more \
+                 --seeds)"
+            )),
             e @ delta_pid::Error::InvalidParameter { .. } => CliError::Invalid(e),
+            // The tracking of Table III fails only for the file's robot, timing or scenario (the
+            // paper's never does): the user's input, not a failure of the program.
+            e @ (delta_pid::Error::Simulation(_) | delta_pid::Error::Control(_)) => {
+                CliError::Usage(format!(
+                    "the tracking of Table III with the configuration's [robot], [simulation] \
+                     and [robustness] fails: {e}"
+                ))
+            }
             other => CliError::Failed(other),
         })
         .and_then(|r| {
             bar.set_message("writing figures, CSV, results.json, report.md");
-            write_report(&r, &args.out)
+            write_report(&r, staged.path())
         });
     bar.finish_and_clear();
-    let files = written?;
+    let files = written.map_err(|e| staged.in_target(e))?;
+    staged.commit()?;
     let mut out = format!(
         "wrote {} files to {} in {:.1} s:\n",
         files.len(),

@@ -7,7 +7,9 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, parallel_pid, parse_list, standard_pid};
+use crate::atomic::StagedFile;
 use crate::error::CliError;
+use crate::limits::Name;
 
 /// Which controller closes the loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -143,7 +145,7 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
             .robot
             .masses
             .with_load_mass(kg)
-            .map_err(CliError::invalid)?;
+            .map_err(crate::args::flag_error("--plant-load-mass"))?;
         s = s.with_plant_parameters(plant);
     }
     if let Some(seed) = args.seed {
@@ -152,18 +154,39 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
     if let Some(deg) = args.noise_deg {
         s = s
             .with_noise_amplitude(deg.to_radians())
-            .map_err(CliError::invalid)?;
+            .map_err(crate::args::flag_error("--noise-deg"))?;
     }
     if args.no_disturbance {
         s = s.with_disturbance(None);
     }
+    let t = s.timing();
+    let (rate, substeps) = (
+        args.control_rate.unwrap_or(t.control_rate()),
+        args.substeps.unwrap_or(t.substeps()),
+    );
+    // Limits (crate::limits), before the reference is resampled at the rate.
+    crate::limits::check_simulation(
+        &s,
+        (
+            Name::either(
+                args.control_rate.is_some(),
+                "--control-rate",
+                "simulation.control_rate_hz",
+            ),
+            rate,
+        ),
+        (
+            Name::either(
+                args.substeps.is_some(),
+                "--substeps",
+                "simulation.integration_step_s",
+            ),
+            substeps,
+        ),
+        args.csv.is_some(),
+    )?;
     if args.control_rate.is_some() || args.substeps.is_some() {
-        let t = s.timing();
-        let timing = Timing::new(
-            args.control_rate.unwrap_or(t.control_rate()),
-            args.substeps.unwrap_or(t.substeps()),
-        )
-        .map_err(CliError::invalid)?;
+        let timing = Timing::new(rate, substeps).map_err(CliError::invalid)?;
         s = s.with_timing(timing).map_err(CliError::invalid)?;
     }
     if args.feedforward {
@@ -176,9 +199,15 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
 pub(crate) fn run(args: &SimulateArgs) -> Output {
     let controller = controller(args)?;
     let scenario = scenario(args)?;
+    // A bad --csv is refused before the run; the file appears whole or not at all.
+    let csv = args
+        .csv
+        .as_deref()
+        .map(|p| StagedFile::begin("--csv", p))
+        .transpose()?;
     let result = scenario.run(&controller).map_err(CliError::failed)?;
-    if let (Some(path), Some(series)) = (&args.csv, &result.series) {
-        crate::report::save_csv(series, path)?;
+    if let (Some(csv), Some(series)) = (csv, &result.series) {
+        csv.commit(|w| series.write_csv(w))?;
     }
     let m = &result.metrics;
     if args.json {
