@@ -49,4 +49,14 @@ pub enum Error {
         /// The start's decision vector (for the paper's problem (Kp, Ti, Td)).
         x: Vec<f64>,
     },
+    /// A name that is not one of the accepted ones (a tracking scenario, an aggregate).
+    #[error("unknown {what} '{name}': expected {expected}")]
+    UnknownName {
+        /// What was being named.
+        what: &'static str,
+        /// The rejected name.
+        name: String,
+        /// The accepted names.
+        expected: &'static str,
+    },
 }

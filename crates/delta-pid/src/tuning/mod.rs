@@ -111,6 +111,7 @@ mod generic;
 mod polish;
 mod problem;
 mod study;
+mod tracking;
 
 pub use config::{TuningConfig, TuningOutcome, tune, tune_problem};
 pub use gains::GainBounds;
@@ -123,6 +124,10 @@ pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE
 pub use study::{
     AlgorithmStudy, ConvergencePoint, Quartiles, SUCCESS_TOLERANCE, StudyOutcome, StudyRun,
     success_study,
+};
+pub use tracking::{
+    Aggregate, SURROGATE_MAX_ERROR, ScenarioTracking, Tracking, TrackingPareto, TrackingReport,
+    TrackingScenario, rms_position,
 };
 
 use crate::Error;
