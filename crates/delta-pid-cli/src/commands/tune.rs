@@ -1,8 +1,13 @@
-//! `tune`: the paper's PSO/DE/PSO-DE tuning of the robust PID (eq. 29, specs (a)–(e)).
+//! `tune`: the paper's PSO/DE/PSO-DE tuning of the robust PID (eq. 29, specs (a)–(e)), or, with
+//! `--objective tracking`, the tuning for tracking of issue 9 under the same specs.
 
-use clap::Args;
+use clap::{Args, ValueEnum};
+use delta_pid::simulation::{Scenario, ScenarioKind};
 use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling};
-use delta_pid::tuning::analyse;
+use delta_pid::tuning::{
+    Aggregate, Eq23Pid, Tracking, TrackingReport, TrackingScenario, TuningProblem, analyse,
+    tune_best_of,
+};
 use serde_json::json;
 
 use crate::Output;
@@ -36,12 +41,104 @@ pub(crate) struct TuneArgs {
     #[arg(long, value_enum)]
     pub(crate) scale: Option<ScaleChoice>,
     /// Print one JSON object {"kp", "ti", "td", "tf", "cost", "feasible", "evaluations",
-    /// "history": [{"generation", "best_cost", "evaluations"}], ...} instead of a table.
+    /// "history": [{"generation", "best_cost", "evaluations"}], "objective": {"name", "value"},
+    /// ...} instead of a table ("cost" is J of eq. 24; with --objective tracking also
+    /// "rms_position_mm": {scenario: [x, y, z]} from the full nonlinear simulation).
     #[arg(long)]
     pub(crate) json: bool,
+    /// What to minimise under specs (a)-(e): flat-phase (eq. 24, the paper) or tracking (the RMS
+    /// Cartesian error of the Table III trajectory through the nonlinear robot; not the paper's).
+    #[arg(long, value_enum, default_value = "flat-phase")]
+    pub(crate) objective: ObjectiveChoice,
+    /// Tracking objective: comma-separated scenarios, of nominal, robustness (Table VI) and
+    /// load=KG (plant load mass m4, the controller keeps the config's) (default: nominal).
+    #[arg(long, value_name = "LIST", value_parser = parse_scenarios)]
+    pub(crate) scenarios: Option<TrackingScenarios>,
+    /// Tracking objective: how the scenarios combine, mean or worst (default: mean).
+    #[arg(long, value_parser = parse_aggregate)]
+    pub(crate) aggregate: Option<Aggregate>,
+    /// Tracking objective: independent runs from derived seeds, the best kept (default: 4; the
+    /// objective is multimodal, see docs/tuning.md).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub(crate) restarts: Option<u64>,
     /// Specs, bounds and optimizer settings (`[spec]`, `[bounds]`, `[optimizer]`).
     #[command(flatten)]
     pub(crate) config: ConfigArg,
+}
+
+/// The default `--restarts` of the tracking objective.
+pub(crate) const DEFAULT_RESTARTS: u64 = 4;
+
+/// `tune --objective`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum ObjectiveChoice {
+    /// The flat-phase cost J of eq. 24 (the paper).
+    FlatPhase,
+    /// The RMS Cartesian tracking error (mm) through the nonlinear robot model.
+    Tracking,
+}
+
+/// The scenarios of `--scenarios` (a newtype: clap treats a bare `Vec` as a repeated flag).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TrackingScenarios(pub(crate) Vec<TrackingScenario>);
+
+/// Parses `nominal,robustness,load=0.3`.
+pub(crate) fn parse_scenarios(s: &str) -> Result<TrackingScenarios, String> {
+    let list = s
+        .split(',')
+        .map(|item| item.parse::<TrackingScenario>().map_err(|e| e.to_string()))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(TrackingScenarios(list))
+}
+
+/// Parses `mean` or `worst`.
+pub(crate) fn parse_aggregate(s: &str) -> Result<Aggregate, String> {
+    s.parse().map_err(|e: delta_pid::Error| e.to_string())
+}
+
+/// The tracking objective over `scenarios` with the config file's robot, timing and robustness
+/// inputs (`load=KG` is the nominal scenario with the plant's load mass set to KG).
+pub(crate) fn tracking_objective(
+    file: &crate::config::Config,
+    scenarios: &[TrackingScenario],
+    aggregate: Aggregate,
+) -> Result<Tracking, CliError> {
+    let cases = scenarios
+        .iter()
+        .map(|s| {
+            let scenario: Scenario = match *s {
+                TrackingScenario::Nominal => file.scenario(ScenarioKind::Nominal)?,
+                TrackingScenario::Robustness => file.scenario(ScenarioKind::Robustness)?,
+                TrackingScenario::Load { kg } => {
+                    let plant =
+                        file.robot
+                            .masses
+                            .with_load_mass(kg)
+                            .map_err(|e| CliError::Flag {
+                                flag: "--scenarios".into(),
+                                source: e.into(),
+                            })?;
+                    file.scenario(ScenarioKind::Nominal)?
+                        .with_plant_parameters(plant)
+                }
+            };
+            Ok((s.to_string(), scenario))
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
+    Tracking::with_scenarios(file.spec, cases, aggregate).map_err(|e| CliError::Flag {
+        flag: "--scenarios".into(),
+        source: e,
+    })
+}
+
+/// The per-scenario RMS of a tracking report, `{label: [x, y, z]}` (mm).
+pub(crate) fn rms_by_scenario(report: &TrackingReport) -> serde_json::Value {
+    let map: serde_json::Map<String, serde_json::Value> = report
+        .scenarios
+        .iter()
+        .map(|s| (s.label.clone(), json!(s.rms_position_mm)))
+        .collect();
+    serde_json::Value::Object(map)
 }
 
 fn parse_algorithm(s: &str) -> Result<AnyAlgorithm, String> {
@@ -76,6 +173,14 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     }
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
+    }
+    if args.objective == ObjectiveChoice::Tracking {
+        return run_tracking(args, &file, algorithm);
+    }
+    if args.scenarios.is_some() || args.aggregate.is_some() || args.restarts.is_some() {
+        return Err(CliError::Usage(
+            "--scenarios, --aggregate and --restarts need --objective tracking".into(),
+        ));
     }
     let scale = o.scale;
     let config = file.tuning()?.algorithm(algorithm).seed(args.seed);
@@ -114,6 +219,10 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
         );
         obj.insert("evaluations".into(), json!(outcome.evaluations));
         obj.insert("history".into(), json!(history));
+        obj.insert(
+            "objective".into(),
+            json!({"name": "flat-phase", "value": outcome.cost}),
+        );
         return Ok(format!("{v}\n"));
     }
     let mut out = format!(
@@ -135,6 +244,92 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
         out.push_str(&format!(
             "{:>10} {:>11} {:>14}\n",
             h.generation, cost, h.evaluations
+        ));
+    }
+    Ok(out)
+}
+
+/// `delta-pid tune --objective tracking`: the tracking objective under specs (a)–(e), searched
+/// on the logarithms of the gains unless `--scale` says otherwise (the paper's linear variables
+/// almost never visit the small Ti that tracking wants); every reported RMS from the full
+/// nonlinear simulation.
+fn run_tracking(args: &TuneArgs, file: &crate::config::Config, algorithm: AnyAlgorithm) -> Output {
+    let scenarios = args
+        .scenarios
+        .clone()
+        .map_or_else(|| vec![TrackingScenario::Nominal], |s| s.0);
+    let aggregate = args.aggregate.unwrap_or_default();
+    let objective = tracking_objective(file, &scenarios, aggregate)?;
+    let scale = args.scale.unwrap_or(ScaleChoice::Log);
+    let problem = TuningProblem::with(Eq23Pid::new(file.bounds, scale.scale()), objective);
+    let generations = file.tuning()?.generation_budget();
+    let restarts = args.restarts.unwrap_or(DEFAULT_RESTARTS) as usize;
+    let outcome = tune_best_of(&problem, algorithm, args.seed, generations, restarts)
+        .map_err(CliError::failed)?;
+    let spec_report = analyse(&outcome.gains, &file.spec).map_err(CliError::failed)?;
+    let tracking = &outcome.report;
+    let feasible = outcome.feasible && spec_report.feasible();
+    if args.json {
+        let mut v = report_json(&outcome.gains, &tracking.spec);
+        let history: Vec<_> = outcome
+            .history
+            .iter()
+            .map(|h| {
+                json!({
+                    "generation": h.generation,
+                    "best_cost": h.best_objective,
+                    "best_violation": h.best_violation,
+                    "feasible_fraction": h.feasible_fraction,
+                    "evaluations": h.evaluations,
+                })
+            })
+            .collect();
+        let obj = v.as_object_mut().expect("report_json builds an object");
+        obj.insert("algorithm".into(), json!(outcome.algorithm.key()));
+        obj.insert("seed".into(), json!(outcome.seed));
+        obj.insert("scale".into(), json!(scale.name()));
+        obj.insert(
+            "constraints".into(),
+            json!(constraints_name(algorithm.constraint_handling())),
+        );
+        obj.insert("population".into(), json!(algorithm.population()));
+        obj.insert("generations".into(), json!(outcome.generations));
+        obj.insert("feasible".into(), json!(feasible));
+        obj.insert("evaluations".into(), json!(outcome.evaluations));
+        obj.insert("history".into(), json!(history));
+        obj.insert(
+            "objective".into(),
+            json!({"name": "tracking", "value": tracking.cost, "aggregate": aggregate.name()}),
+        );
+        obj.insert("rms_position_mm".into(), rms_by_scenario(tracking));
+        obj.insert("restarts".into(), json!(restarts));
+        return Ok(format!("{v}\n"));
+    }
+    let mut out = format!(
+        "{} with NP = {}, {} generations, seed {}, best of {restarts} runs: {} evaluations\n\
+         objective: tracking, {} RMS Cartesian error over {} = {:.4} mm\n",
+        outcome.algorithm.key(),
+        algorithm
+            .population()
+            .map_or_else(|| "-".to_owned(), |p| p.to_string()),
+        outcome.generations,
+        outcome.seed,
+        outcome.evaluations,
+        aggregate.name(),
+        scenarios
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
+        tracking.cost,
+    );
+    out.push_str(&report_table(&outcome.gains, &spec_report, &file.spec));
+    out.push_str("scenario                 RMS x (mm)  RMS y (mm)  RMS z (mm)   RMS (mm)\n");
+    for s in &tracking.scenarios {
+        let [x, y, z] = s.rms_position_mm;
+        out.push_str(&format!(
+            "{:<22} {x:>11.4} {y:>11.4} {z:>11.4} {:>10.4}\n",
+            s.label, s.rms_mm
         ));
     }
     Ok(out)

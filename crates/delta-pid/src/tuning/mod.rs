@@ -127,7 +127,7 @@ pub use study::{
 };
 pub use tracking::{
     Aggregate, SURROGATE_MAX_ERROR, ScenarioTracking, Tracking, TrackingPareto, TrackingReport,
-    TrackingScenario, rms_position,
+    TrackingScenario, restart_seed, rms_position, tune_best_of,
 };
 
 use crate::Error;

@@ -51,8 +51,11 @@ use crate::controllers::StandardPid;
 use crate::freqspec::{LoopSpec, SpecReport};
 use crate::nalgebra::Matrix3;
 use crate::simulation::{Scenario, TrackingMetrics};
-use crate::swarm_opt::MultiProblem;
-use crate::tuning::generic::{Eq23Pid, FlatPhase, Parameterisation, TuningObjective, TuningReport};
+use crate::swarm_opt::{AnyAlgorithm, MultiProblem};
+use crate::tuning::config::{TuningOutcome, tune_problem};
+use crate::tuning::generic::{
+    Eq23Pid, FlatPhase, Parameterisation, TuningObjective, TuningProblem, TuningReport,
+};
 use crate::tuning::problem::UNANALYSABLE_VIOLATION;
 
 /// One simulated set-up of the [`Tracking`] objective.
@@ -576,6 +579,59 @@ impl<P: Parameterisation<Controller = StandardPid>> MultiProblem for TrackingPar
         f[0] = j;
         f[1] = rms;
     }
+}
+
+/// The seed of restart `k` of [`tune_best_of`] from `seed` (restart 0 is `seed` itself).
+#[must_use]
+pub fn restart_seed(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
+}
+
+/// [`tune_problem`] from `restarts` seeds ([`restart_seed`]), keeping the best outcome by Deb's
+/// rules (feasible first, then the lower cost; ties to the earlier restart), with the
+/// evaluations of every restart summed. A multimodal objective such as [`Tracking`] (a PD family
+/// with Ti → ∞ and a PID family with Ti ≈ Td attract the swarm; `docs/tuning.md`) makes single
+/// runs land in either; independent restarts make the better one near certain. `restarts = 1`
+/// is [`tune_problem`].
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `restarts == 0`; otherwise as [`tune_problem`].
+pub fn tune_best_of<P, O>(
+    problem: &TuningProblem<P, O>,
+    algorithm: AnyAlgorithm,
+    seed: u64,
+    generations: usize,
+    restarts: usize,
+) -> Result<TuningOutcome<P::Controller, O::Report>, Error>
+where
+    P: Parameterisation + Sync,
+    O: TuningObjective<P::Controller> + Sync,
+    O::Report: TuningReport,
+{
+    if restarts == 0 {
+        return Err(Error::InvalidParameter {
+            name: "restarts",
+            value: 0.0,
+            reason: "at least one run is needed",
+        });
+    }
+    let mut best: Option<TuningOutcome<P::Controller, O::Report>> = None;
+    let mut evaluations = 0;
+    for k in 0..restarts {
+        let outcome = tune_problem(problem, algorithm, restart_seed(seed, k), generations)?;
+        evaluations += outcome.evaluations;
+        let better = best.as_ref().is_none_or(|b| {
+            (outcome.feasible && !b.feasible)
+                || (outcome.feasible == b.feasible && outcome.cost < b.cost)
+        });
+        if better {
+            best = Some(outcome);
+        }
+    }
+    let mut best = best.expect("restarts >= 1");
+    best.evaluations = evaluations;
+    best.seed = seed;
+    Ok(best)
 }
 
 #[cfg(test)]
