@@ -50,6 +50,9 @@ pub(crate) enum Command {
     Reproduce(ReproduceArgs),
     /// The configuration file: print the default (the paper's values) or check one.
     Config(ConfigArgs),
+    /// Pareto front of (J of eq. 24, RMS tracking error) under specs (a)-(e) by NSGA-II
+    /// (beyond the paper): JSON, pareto.csv and pareto.svg.
+    Pareto(crate::commands::pareto::ParetoArgs),
 }
 
 /// `--config FILE`, shared by every command that has settings.

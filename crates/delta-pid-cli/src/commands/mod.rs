@@ -2,6 +2,7 @@
 
 pub(crate) mod freq;
 pub(crate) mod kinematics;
+pub(crate) mod pareto;
 pub(crate) mod reproduce;
 pub(crate) mod simulate;
 pub(crate) mod tune;

@@ -83,6 +83,11 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         .and_then(|r| {
             bar.set_message("writing figures, CSV, results.json, report.md");
             write_report(&r, &args.out)
+        })
+        .and_then(|mut files| {
+            bar.set_message("beyond the paper: tuning for tracking, Pareto front");
+            beyond_the_paper(&config, &args.out, &mut files)?;
+            Ok(files)
         });
     bar.finish_and_clear();
     let files = written?;
@@ -114,4 +119,52 @@ pub(crate) fn config(args: &ConfigArgs) -> Output {
     Err(CliError::Usage(
         "config needs --print-default or --check FILE".into(),
     ))
+}
+
+/// The section "Beyond the paper: tuning for tracking" (issue 9): runs the facade's
+/// [`TrackingStudyPlan`] with this file's specs, box, robot and optimizer, writes its files and
+/// appends its markdown to `report.md` (after the paper's sections, which stay as they are).
+fn beyond_the_paper(
+    config: &Config,
+    out: &std::path::Path,
+    files: &mut Vec<String>,
+) -> Result<(), CliError> {
+    use delta_pid::reproduction::tracking::{STUDY_LOAD_KG, TrackingStudyPlan};
+    use delta_pid::simulation::ScenarioKind;
+    use std::io::Write as _;
+
+    let nominal = config.scenario(ScenarioKind::Nominal)?;
+    let plant = config
+        .robot
+        .masses
+        .with_load_mass(STUDY_LOAD_KG)
+        .map_err(CliError::invalid)?;
+    let load = nominal.clone().with_plant_parameters(plant);
+    let tuning = config.tuning()?;
+    let plan = TrackingStudyPlan::paper()
+        .map_err(CliError::failed)?
+        .with_spec(config.spec, config.bounds)
+        .with_scenarios(
+            nominal,
+            config.scenario(ScenarioKind::Robustness)?,
+            load,
+            STUDY_LOAD_KG,
+        )
+        .with_tuning(
+            tuning.optimizer(),
+            0,
+            tuning.generation_budget(),
+            crate::commands::tune::DEFAULT_RESTARTS as usize,
+        );
+    let study = plan.run().map_err(CliError::failed)?;
+    let mut extra = Vec::new();
+    let md = crate::report::tracking::write_section(&study, out, &mut extra)?;
+    let report = out.join("report.md");
+    std::fs::OpenOptions::new()
+        .append(true)
+        .open(&report)
+        .and_then(|mut f| f.write_all(md.as_bytes()))
+        .map_err(CliError::io(&report))?;
+    files.extend(extra);
+    Ok(())
 }

@@ -33,6 +33,8 @@ pub(crate) struct Series {
     pub(crate) color: usize,
     /// A thin, lighter line (for spread bands drawn as lower/upper curves).
     pub(crate) light: bool,
+    /// Filled circles at the points instead of a line (a scatter of marked controllers).
+    pub(crate) markers: bool,
 }
 
 impl Series {
@@ -42,7 +44,14 @@ impl Series {
             points,
             color,
             light: false,
+            markers: false,
         }
+    }
+
+    /// The points drawn as filled circles, without a line.
+    pub(crate) fn markers(mut self) -> Self {
+        self.markers = true;
+        self
     }
 
     /// The same curve drawn thin and light (no legend entry when the label is empty).
@@ -267,6 +276,17 @@ where
                 && (!panel.x_log || *x > 0.0)
                 && (!panel.y_log || *y > 0.0)
         });
+        if s.markers {
+            let fill = color.filled();
+            let drawn = chart.draw_series(pts.map(|p| Circle::new(p, 6, fill)))?;
+            if !s.label.is_empty() {
+                legend = true;
+                drawn
+                    .label(s.label.as_str())
+                    .legend(move |(x, y)| Circle::new((x + 11, y), 5, fill));
+            }
+            continue;
+        }
         let drawn = chart.draw_series(LineSeries::new(pts, style))?;
         if !s.label.is_empty() {
             legend = true;

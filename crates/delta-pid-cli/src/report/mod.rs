@@ -5,6 +5,7 @@
 
 pub(crate) mod figure;
 mod markdown;
+pub(crate) mod tracking;
 
 use std::path::Path;
 

@@ -32,6 +32,7 @@
 //! ```
 
 mod serialize;
+pub mod tracking;
 
 use crate::Error;
 use crate::controllers::{

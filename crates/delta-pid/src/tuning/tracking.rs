@@ -264,7 +264,8 @@ impl LinearSurrogate {
         let last = self.theta.len() - 1;
         for (k, (qd, jac)) in self.theta.iter().zip(&self.jacobian).enumerate() {
             let e = [qd[0] - q[0], qd[1] - q[1], qd[2] - q[2]];
-            if e.iter().any(|v| !(v.abs() <= SURROGATE_MAX_ERROR)) {
+            // A NaN error fails the test too.
+            if !e.iter().all(|v| v.abs() <= SURROGATE_MAX_ERROR) {
                 return None;
             }
             for (i, s) in sum.iter_mut().enumerate() {
@@ -672,7 +673,7 @@ mod tests {
         let (mut g1, mut g2) = ([0.0; NUM_CONSTRAINTS], [0.0; NUM_CONSTRAINTS]);
         let cost = t.evaluate(&ROBUST_PID_EQ32, &mut g1);
         let _ = flat.evaluate(&ROBUST_PID_EQ32, &mut g2);
-        assert_eq!(g1, g2);
+        assert_eq!(g1.map(f64::to_bits), g2.map(f64::to_bits));
         assert!(cost.is_finite());
         // Spec (b) violated: a tiny gain.
         let slow = StandardPid::with_eq23_filter(1.0, 5000.0, 0.001).unwrap();
@@ -720,7 +721,7 @@ mod tests {
         let worst = Tracking::new(LoopSpec::paper(), &sc, Aggregate::Worst).unwrap();
         let r = mean.report(&ROBUST_PID_EQ32).unwrap();
         let (a, b) = (r.scenarios[0].rms_mm, r.scenarios[1].rms_mm);
-        assert!(a != b);
+        assert!((a - b).abs() > 1e-3, "{a} {b}");
         approx::assert_relative_eq!(r.cost, 0.5 * (a + b), max_relative = 1e-15);
         approx::assert_relative_eq!(
             worst.report(&ROBUST_PID_EQ32).unwrap().cost,
