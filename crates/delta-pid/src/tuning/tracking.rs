@@ -301,7 +301,8 @@ struct Case {
 /// of [`FlatPhase`].
 ///
 /// The scenarios are prepared once (reference sampled, surrogate built); an evaluation runs
-/// the simulations on them without allocating.
+/// the simulations on them without allocating (`tests/tracking_no_allocation.rs`; a simulation
+/// that fails with an invalid state builds its error value, one allocation per failed run).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tracking {
     flat: FlatPhase,
