@@ -660,8 +660,9 @@ mod tests {
             let full = t.report(&c).unwrap().cost;
             let slow = t.clone().with_surrogate(false).tracking_cost(&c);
             assert_eq!(slow.to_bits(), full.to_bits());
+            // Measured: at most 1.24e-3 relative (the eq.-29 optimum, the largest errors).
             assert!(
-                (fast - full).abs() <= 0.01 * full,
+                (fast - full).abs() <= 2e-3 * full,
                 "{c:?}: surrogate {fast}, full {full}"
             );
         }
