@@ -113,6 +113,34 @@ fn reproduce_writes_the_report_quietly() {
     let err = svg("fig11_error_cartesian_nominal.svg");
     assert!(err.contains("error (mm)") && err.contains("method of [2]") && err.contains("t (s)"));
     assert!(svg("fig05_convergence.svg").contains("best known"));
+
+    // Beyond the paper (issue 9): the section comes after the paper's, with its files.
+    let paper_end = report
+        .find("## Beyond the paper: tuning for tracking")
+        .expect("the tracking section");
+    assert!(report[..paper_end].contains("ratio [2]/robust"));
+    for f in [
+        "pareto.csv",
+        "pareto.svg",
+        "tracking_study.json",
+        "tracking_fig11_error_cartesian_nominal.svg",
+        "tracking_fig14_error_joint_robustness.svg",
+    ] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+        assert!(stdout.contains(&format!("  {f}\n")), "{f} not listed");
+    }
+    let study: serde_json::Value = serde_json::from_str(&svg("tracking_study.json")).unwrap();
+    let rms = |key: &str| {
+        let c = study["controllers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["key"] == key)
+            .unwrap();
+        c["nominal"]["rms_mm"].as_f64().unwrap()
+    };
+    assert!(rms("tracking_tuned") <= 0.27 * rms("robust_pid"));
+    assert!(svg("tracking_fig11_error_cartesian_nominal.svg").contains("tuned for tracking"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
