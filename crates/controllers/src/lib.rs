@@ -1,11 +1,13 @@
 #![doc = include_str!("../README.md")]
 #![no_std]
 
+pub mod adrc;
 mod error;
 pub mod fopid;
 mod paper;
 pub mod pid;
 
+pub use adrc::LinearAdrc;
 pub use error::{ControllerError, Result};
 pub use fopid::{
     FractionalPid, OUSTALOUP_MAX_ORDER, OUSTALOUP_MAX_SECTIONS, Oustaloup, OustaloupBand,
