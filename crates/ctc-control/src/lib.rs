@@ -1,14 +1,17 @@
 #![doc = include_str!("../README.md")]
 #![no_std]
 
+pub mod adrc;
 #[cfg(feature = "ctc")]
 pub mod ctc;
 pub mod error;
 pub mod law;
 pub mod pid;
 
+pub use adrc::{AdrcProposal, AdrcReference, DiscreteAdrc, JointAdrcs};
 /// The controller parameterisations the discrete law is built from (re-exported).
 pub use controllers;
+pub use controllers::LinearAdrc;
 pub use controllers::{ParallelPid, StandardPid};
 #[cfg(feature = "ctc")]
 pub use ctc::{ComputedTorque, FeedForward, TorqueLimit};
