@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod adrc;
 pub mod analysis;
 mod bode;
 mod error;
@@ -12,13 +13,15 @@ mod response;
 mod spec;
 mod tf;
 
+pub use adrc::AdrcReferencePath;
 pub use analysis::{Crossing, Crossings, FrequencyGrid, Margins, Peak};
 pub use bode::{LogSpace, LoopPoint, LoopResponse, loop_response};
 /// The controller parameterisations (one crate owns them; re-exported here).
 pub use controllers;
 pub use controllers::{
-    ANGEL_VIOLA_2018_PRINTED, ControllerError, EQ23_FILTER_RATIO, FractionalPid, Oustaloup,
-    OustaloupBand, ParallelPid, ROBUST_PID_EQ32, StandardPid, angel_viola_2018, eq23_filter,
+    ANGEL_VIOLA_2018_PRINTED, ControllerError, EQ23_FILTER_RATIO, FractionalPid, LinearAdrc,
+    Oustaloup, OustaloupBand, ParallelPid, ROBUST_PID_EQ32, StandardPid, angel_viola_2018,
+    eq23_filter,
 };
 pub use error::{FreqSpecError, Result};
 pub use num_complex::Complex64;

@@ -52,6 +52,11 @@ fn evaluations_do_not_allocate() {
             black_box(&g);
         }
         black_box(spec.evaluate(&general).unwrap());
+        let adrc = Series::new(
+            freqspec::LinearAdrc::new(black_box(40.0), 200.0, 1.0).unwrap(),
+            DoubleIntegrator,
+        );
+        black_box(spec.evaluate(&adrc).unwrap());
         black_box(spec.evaluate(&tf).unwrap());
         black_box(grid.margins(&tf).unwrap());
         black_box(grid.sup_sensitivity(&general, 10.0).unwrap());
