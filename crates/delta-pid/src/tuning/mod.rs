@@ -108,6 +108,7 @@
 mod config;
 mod gains;
 mod generic;
+mod parameterisations;
 mod polish;
 mod problem;
 mod study;
@@ -117,6 +118,9 @@ pub use gains::GainBounds;
 pub use generic::{
     Eq23Pid, FlatPhase, GeneralFlatPhase, Parameterisation, TuningObjective, TuningProblem,
     TuningReport, unanalysable,
+};
+pub use parameterisations::{
+    AdrcBandwidths, AdrcLoop, FopidGains, FopidLoop, adrc_flat_phase, fopid_flat_phase,
 };
 pub use polish::{Polished, polish};
 pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE_VIOLATION};
