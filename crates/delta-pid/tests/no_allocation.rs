@@ -7,7 +7,9 @@
 
 use std::alloc::System;
 
-use delta_pid::simulation::{Controller, Scenario, Timing};
+use delta_pid::control::AdrcReference;
+use delta_pid::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
+use delta_pid::simulation::{Controller, JointController, Scenario, Timing};
 use delta_pid::trajectory::TABLE_III;
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
@@ -43,4 +45,38 @@ fn runs_allocate_nothing_per_step() {
     assert_eq!(allocations(&robustness, 1401), (0, 0));
     // Recording: one buffer of rows reserved up front, never grown.
     assert_eq!(allocations(&nominal.with_series(true), 1401), (1, 0));
+    // Beyond the PID (issue 12): the FOPID, the ADRC in the CTC loop and the plain ADRC.
+    let fopid = JointController::Fopid {
+        gains: FractionalPid::new(1500.0, 400.0, 60.0, 0.9, 1.1, 0.004).unwrap(),
+        band: OustaloupBand::DELTA_1KHZ,
+    };
+    let adrc = LinearAdrc::new(40.0, 200.0, 1.0).unwrap();
+    let in_ctc = JointController::Adrc {
+        design: adrc,
+        reference: AdrcReference::Derivatives,
+    };
+    for c in [fopid, in_ctc] {
+        let region = Region::new(GLOBAL);
+        let run = robustness.run_joint_controller(&c).unwrap();
+        let change = region.change();
+        assert_eq!(run.metrics.samples, 1401);
+        drop(run);
+        assert_eq!(
+            (change.allocations, change.reallocations),
+            (0, 0),
+            "{}",
+            c.name()
+        );
+    }
+    let region = Region::new(GLOBAL);
+    let run = robustness
+        .run_plain_adrc(adrc, AdrcReference::Derivatives, None)
+        .unwrap();
+    let change = region.change();
+    drop(run);
+    assert_eq!(
+        (change.allocations, change.reallocations),
+        (0, 0),
+        "plain ADRC"
+    );
 }

@@ -74,6 +74,7 @@
 mod controller;
 mod delta;
 mod inputs;
+mod joint_controller;
 mod reference;
 mod scenario;
 
@@ -82,6 +83,7 @@ pub use delta::{DeltaPlant, PlatformPosition};
 pub use inputs::{
     DEFAULT_NOISE_SEED, TABLE_VI_NOISE_AMPLITUDE, table_vi_disturbance, table_vi_noise,
 };
+pub use joint_controller::{JointController, PlainAdrc};
 pub use reference::sample_reference;
 pub use robot_sim::{
     ControlLaw, DIVERGENCE_ANGLE, DIVERGENCE_RATE, DigitalLaw, EncoderQuantisation, FnDisturbance,
