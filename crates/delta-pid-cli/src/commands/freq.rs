@@ -8,20 +8,21 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, standard_pid};
+use crate::commands::controller_choice::{self, BeyondPidArgs, FamilyArg};
 use crate::error::CliError;
 
 /// Arguments of `freq`.
 #[derive(Debug, Args)]
 pub(crate) struct FreqArgs {
-    /// Proportional gain Kp (> 0).
+    /// Proportional gain Kp (> 0; PID and FOPID).
     #[arg(long, allow_hyphen_values = true)]
-    pub(crate) kp: f64,
-    /// Integral time Ti in seconds (> 0; `inf` for no integral action).
+    pub(crate) kp: Option<f64>,
+    /// Integral time Ti in seconds (> 0; `inf` for no integral action; PID).
     #[arg(long, allow_hyphen_values = true)]
-    pub(crate) ti: f64,
-    /// Derivative time Td in seconds (>= 0; 0 for no derivative action).
+    pub(crate) ti: Option<f64>,
+    /// Derivative time Td in seconds (>= 0; 0 for no derivative action; PID).
     #[arg(long, allow_hyphen_values = true)]
-    pub(crate) td: f64,
+    pub(crate) td: Option<f64>,
     /// Output filter time constant Tf in seconds (>= 0, 0 only with --td 0); default
     /// min(Ti, Td)/10 (eq. 23).
     #[arg(long, allow_hyphen_values = true)]
@@ -33,11 +34,23 @@ pub(crate) struct FreqArgs {
     /// The specs (a)-(e) to check against (`[spec]`).
     #[command(flatten)]
     pub(crate) config: ConfigArg,
+    /// `--controller pid|fopid|adrc`.
+    #[command(flatten)]
+    pub(crate) family: FamilyArg,
+    /// The FOPID's and the ADRC's parameters.
+    #[command(flatten)]
+    pub(crate) beyond: BeyondPidArgs,
 }
 
 /// `delta-pid freq`.
 pub(crate) fn run(args: &FreqArgs) -> Output {
-    let gains = standard_pid(args.kp, args.ti, args.td, args.tf)?;
+    if let Some(out) = controller_choice::freq(args)? {
+        return Ok(out);
+    }
+    let (Some(kp), Some(ti), Some(td)) = (args.kp, args.ti, args.td) else {
+        return Err(CliError::Usage("the PID needs --kp, --ti and --td".into()));
+    };
+    let gains = standard_pid(kp, ti, td, args.tf)?;
     let spec = args.config.load()?.spec;
     let r = analyse(&gains, &spec).map_err(CliError::invalid)?;
     if args.json {

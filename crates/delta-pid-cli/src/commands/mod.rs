@@ -1,5 +1,6 @@
 //! One module per group of subcommands.
 
+pub(crate) mod controller_choice;
 pub(crate) mod freq;
 pub(crate) mod kinematics;
 pub(crate) mod reproduce;

@@ -7,6 +7,7 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, parallel_pid, parse_list, standard_pid};
+use crate::commands::controller_choice::{self, BeyondPidArgs};
 use crate::error::CliError;
 
 /// Which controller closes the loop.
@@ -17,7 +18,12 @@ pub(crate) enum ControllerChoice {
     /// The baseline of ref. [2] (parallel form Kp 583.42, Ki 3012.1, Kd 40.5073, Tf 0.0069).
     AngelViola,
     /// Your gains: --kp --ti --td [--tf] (standard form) or --parallel-gains KP,KI,KD,TF.
+    #[value(alias = "pid")]
     Custom,
+    /// A fractional-order PID: --kp --ki --kd --lambda --mu [--tf] [--oustaloup-band WB,WH].
+    Fopid,
+    /// A linear ADRC: --wc --wo [--b0] [--adrc-reference derivatives] [--no-ctc].
+    Adrc,
 }
 
 /// Which set-up of the paper's section 4.2.
@@ -88,6 +94,9 @@ pub(crate) struct SimulateArgs {
     /// Robot, simulation and robustness settings (`[robot]`, `[simulation]`, `[robustness]`).
     #[command(flatten)]
     pub(crate) config: ConfigArg,
+    /// The FOPID's and the ADRC's parameters (`--controller fopid|adrc`).
+    #[command(flatten)]
+    pub(crate) beyond: BeyondPidArgs,
 }
 
 /// Parses `a,b,c,d` into four finite numbers.
@@ -107,6 +116,9 @@ fn controller(args: &SimulateArgs) -> Result<Controller, CliError> {
             ))
         }
         ControllerChoice::RobustPid => Ok(Controller::RobustPid),
+        ControllerChoice::Fopid | ControllerChoice::Adrc => Err(CliError::Usage(
+            "--controller fopid|adrc is not a PID".into(),
+        )),
         ControllerChoice::AngelViola => Ok(Controller::AngelViola),
         ControllerChoice::Custom => match (standard, args.parallel_gains) {
             (true, Some(_)) => Err(CliError::Usage(
@@ -174,9 +186,19 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
 
 /// `delta-pid simulate`.
 pub(crate) fn run(args: &SimulateArgs) -> Output {
-    let controller = controller(args)?;
-    let scenario = scenario(args)?;
-    let result = scenario.run(&controller).map_err(CliError::failed)?;
+    let (scenario, result, description) = match controller_choice::simulate_choice(args)? {
+        Some(choice) => {
+            let scenario = scenario(args)?;
+            let result = choice.run(&scenario)?;
+            (scenario, result, choice.describe())
+        }
+        None => {
+            let controller = controller(args)?;
+            let scenario = scenario(args)?;
+            let result = scenario.run(&controller).map_err(CliError::failed)?;
+            (scenario, result, describe(&controller))
+        }
+    };
     if let (Some(path), Some(series)) = (&args.csv, &result.series) {
         crate::report::save_csv(series, path)?;
     }
@@ -192,19 +214,26 @@ pub(crate) fn run(args: &SimulateArgs) -> Output {
             })
         ));
     }
-    Ok(table(&scenario, &controller, m))
+    Ok(table(&scenario, &description, m))
 }
 
-fn table(scenario: &Scenario, controller: &Controller, m: &TrackingMetrics) -> String {
+/// The PID's name and gains, as the table's header shows them.
+fn describe(controller: &Controller) -> String {
     let g = controller.gains();
-    let mut out = format!(
-        "scenario {}, controller {} (parallel Kp = {}, Ki = {}, Kd = {}, Tf = {}), {} samples\n",
-        scenario.label(),
+    format!(
+        "{} (parallel Kp = {}, Ki = {}, Kd = {}, Tf = {})",
         controller.name(),
         g.kp(),
         g.ki(),
         g.kd(),
-        g.tf(),
+        g.tf()
+    )
+}
+
+fn table(scenario: &Scenario, controller: &str, m: &TrackingMetrics) -> String {
+    let mut out = format!(
+        "scenario {}, controller {controller}, {} samples\n",
+        scenario.label(),
         m.samples
     );
     out.push_str("            RMS (mm)    max (mm)\n");

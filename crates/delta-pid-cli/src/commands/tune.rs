@@ -7,6 +7,7 @@ use serde_json::json;
 
 use crate::Output;
 use crate::args::ConfigArg;
+use crate::commands::controller_choice::{self, Family, FamilyArg};
 use crate::commands::freq::{report_json, report_table};
 use crate::config::{ConstraintChoice, ScaleChoice};
 use crate::error::CliError;
@@ -42,6 +43,10 @@ pub(crate) struct TuneArgs {
     /// Specs, bounds and optimizer settings (`[spec]`, `[bounds]`, `[optimizer]`).
     #[command(flatten)]
     pub(crate) config: ConfigArg,
+    /// `--controller pid|fopid|adrc` (fopid and adrc: the default boxes of the library's
+    /// `FopidGains` and `AdrcBandwidths`, the flat-phase objective under the config's specs).
+    #[command(flatten)]
+    pub(crate) family: FamilyArg,
 }
 
 fn parse_algorithm(s: &str) -> Result<AnyAlgorithm, String> {
@@ -76,6 +81,22 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     }
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
+    }
+    if args.family.family != Family::Pid {
+        if args.scale.is_some() {
+            return Err(CliError::Usage(
+                "--scale applies to the PID; the FOPID and ADRC boxes have their own scales".into(),
+            ));
+        }
+        let generations = o.generations;
+        return controller_choice::tune(
+            args.family.family,
+            &file.spec,
+            algorithm,
+            args.seed,
+            generations,
+            args.json,
+        );
     }
     let scale = o.scale;
     let config = file.tuning()?.algorithm(algorithm).seed(args.seed);

@@ -1,0 +1,209 @@
+//! `freq`, `simulate` and `tune` with `--controller fopid|adrc` (issue 12): the JSON keys, the
+//! PID path unchanged, and bad input (orders outside (0, 2), non-positive bandwidths, an
+//! Oustaloup band without the crossover) → exit 2 naming the parameter.
+
+mod common;
+
+use common::{assert_bad_output, json, run};
+
+#[test]
+fn freq_reports_the_adrc_and_the_fopid_with_their_own_keys() {
+    let v = json(&[
+        "freq",
+        "--controller",
+        "adrc",
+        "--wc",
+        "40",
+        "--wo",
+        "200",
+        "--json",
+    ]);
+    assert_eq!(v["controller"], "adrc");
+    assert_eq!(v["wc"], 40.0);
+    assert_eq!(v["wo"], 200.0);
+    assert_eq!(v["b0"], 1.0);
+    assert!(v.get("ti").is_none());
+    // PM depends on wo/wc only: 41.2 deg at wo = 5 wc (measured), so (a) fails.
+    assert!((v["phase_margin_deg"].as_f64().unwrap() - 41.235).abs() < 1e-3);
+    assert_eq!(v["feasible"], false);
+
+    let v = json(&[
+        "freq",
+        "--controller",
+        "fopid",
+        "--kp",
+        "1500",
+        "--ki",
+        "400",
+        "--kd",
+        "60",
+        "--lambda",
+        "0.9",
+        "--mu",
+        "1.1",
+        "--tf",
+        "0.004",
+        "--json",
+    ]);
+    for k in [
+        "kp",
+        "ki",
+        "kd",
+        "lambda",
+        "mu",
+        "tf",
+        "cost",
+        "phase_margin_deg",
+    ] {
+        assert!(v[k].is_number(), "{k}: {v}");
+    }
+    // Unverified stability (no Nyquist criterion yet): never feasible.
+    assert_eq!(v["feasible"], false);
+
+    // The PID path is unchanged.
+    let v = json(&[
+        "freq", "--kp", "1853.4", "--ti", "1073.7", "--td", "0.0413", "--json",
+    ]);
+    assert_eq!(v["feasible"], true);
+    assert!((v["cost"].as_f64().unwrap() - 1.23714).abs() < 1e-4);
+}
+
+#[test]
+fn bad_parameters_exit_2_naming_the_flag() {
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["freq", "--controller", "adrc", "--wc", "0", "--wo", "200"],
+            "--wc",
+        ),
+        (
+            &["freq", "--controller", "adrc", "--wc", "40", "--wo", "-1"],
+            "--wo",
+        ),
+        (
+            &[
+                "freq",
+                "--controller",
+                "adrc",
+                "--wc",
+                "40",
+                "--wo",
+                "200",
+                "--b0",
+                "0",
+            ],
+            "--b0",
+        ),
+        (
+            &["freq", "--controller", "adrc", "--wc", "nan", "--wo", "200"],
+            "--wc",
+        ),
+        (
+            &[
+                "freq",
+                "--controller",
+                "fopid",
+                "--kp",
+                "1",
+                "--ki",
+                "1",
+                "--kd",
+                "0",
+                "--lambda",
+                "2",
+                "--mu",
+                "1",
+            ],
+            "--lambda",
+        ),
+        (
+            &[
+                "freq",
+                "--controller",
+                "fopid",
+                "--kp",
+                "1",
+                "--ki",
+                "1",
+                "--kd",
+                "1",
+                "--lambda",
+                "1",
+                "--mu",
+                "0",
+                "--tf",
+                "0.01",
+            ],
+            "--mu",
+        ),
+        (
+            &[
+                "simulate",
+                "--controller",
+                "fopid",
+                "--kp",
+                "1500",
+                "--ki",
+                "400",
+                "--kd",
+                "60",
+                "--lambda",
+                "0.9",
+                "--mu",
+                "1.1",
+                "--tf",
+                "0.004",
+                "--oustaloup-band",
+                "1000,10000",
+            ],
+            "--oustaloup-band",
+        ),
+        (
+            &[
+                "simulate",
+                "--controller",
+                "adrc",
+                "--wc",
+                "-3",
+                "--wo",
+                "200",
+            ],
+            "--wc",
+        ),
+        (&["freq", "--controller", "adrc", "--wc", "40"], "--wo"),
+        (&["simulate", "--wc", "40"], "--controller"),
+    ];
+    for (args, flag) in cases {
+        let line = assert_bad_output(&run(args), &format!("{args:?}"));
+        assert!(line.contains(flag), "{args:?}: {line}");
+    }
+}
+
+#[test]
+fn simulate_and_tune_the_adrc() {
+    let v = json(&[
+        "simulate",
+        "--controller",
+        "adrc",
+        "--wc",
+        "40",
+        "--wo",
+        "200",
+        "--adrc-reference",
+        "derivatives",
+        "--scenario",
+        "robustness",
+        "--json",
+    ]);
+    // Measured: [0.176, 0.186, 0.134] mm.
+    let rms: Vec<f64> = v["rms_position_mm"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(rms.iter().all(|e| *e < 0.3), "{rms:?}");
+    let v = json(&["tune", "--controller", "adrc", "--seed", "1", "--json"]);
+    assert_eq!(v["feasible"], true);
+    assert!(v["cost"].as_f64().unwrap() < 0.0906, "{v}");
+    assert!(v["wc"].is_number() && v["wo"].is_number());
+}
