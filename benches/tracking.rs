@@ -14,7 +14,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use delta_pid::simulation::{Controller, Scenario, Timing};
+use delta_pid::control::AdrcReference;
+use delta_pid::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
+use delta_pid::simulation::{Controller, JointController, Scenario, Timing};
 
 fn run(c: &mut Criterion) {
     let mut group = c.benchmark_group("tracking/run");
@@ -55,11 +57,51 @@ fn run(c: &mut Criterion) {
     group.finish();
 }
 
+/// Issue 12: the same nominal run with the FOPID and the ADRC per joint, against the PID through
+/// the same entry point (`Scenario::run_joint_controller`). Target: within 2x of the PID.
+fn beyond_pid(c: &mut Criterion) {
+    let mut group = c.benchmark_group("tracking/beyond_pid");
+    let scenario = Scenario::nominal();
+    let cases = [
+        ("pid_eq32", JointController::Pid(Controller::RobustPid)),
+        (
+            "fopid",
+            JointController::Fopid {
+                gains: FractionalPid::new(1500.0, 400.0, 60.0, 0.9, 1.1, 0.004)
+                    .expect("valid FOPID"),
+                band: OustaloupBand::DELTA_1KHZ,
+            },
+        ),
+        (
+            "adrc",
+            JointController::Adrc {
+                design: LinearAdrc::new(40.0, 200.0, 1.0).expect("valid ADRC"),
+                reference: AdrcReference::Derivatives,
+            },
+        ),
+    ];
+    for (name, controller) in cases {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(scenario.run_joint_controller(black_box(&controller))).map(|r| r.metrics)
+            })
+        });
+    }
+    let design = LinearAdrc::new(40.0, 200.0, 1.0).expect("valid ADRC");
+    group.bench_function("adrc_without_ctc", |b| {
+        b.iter(|| {
+            black_box(scenario.run_plain_adrc(black_box(design), AdrcReference::Derivatives, None))
+                .map(|r| r.metrics)
+        })
+    });
+    group.finish();
+}
+
 fn setup(c: &mut Criterion) {
     let mut group = c.benchmark_group("tracking/setup");
     group.bench_function("table_iii", |b| b.iter(|| black_box(Scenario::nominal())));
     group.finish();
 }
 
-criterion_group!(benches, run, setup);
+criterion_group!(benches, run, beyond_pid, setup);
 criterion_main!(benches);
