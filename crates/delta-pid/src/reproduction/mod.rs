@@ -31,6 +31,7 @@
 //! # Ok::<(), delta_pid::Error>(())
 //! ```
 
+pub mod beyond_pid;
 mod serialize;
 
 use crate::Error;
