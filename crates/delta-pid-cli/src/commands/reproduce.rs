@@ -11,6 +11,9 @@ use crate::config::Config;
 use crate::error::CliError;
 use crate::report::write_report;
 
+/// The tuning seed of `--beyond-pid` (the one `docs/beyond-pid.md` reports).
+const BEYOND_PID_SEED: u64 = 1;
+
 /// Arguments of `reproduce`.
 #[derive(Debug, Args)]
 pub(crate) struct ReproduceArgs {
@@ -27,6 +30,10 @@ pub(crate) struct ReproduceArgs {
     /// No progress on stderr.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Also compare the PIDs with a flat-phase-tuned linear ADRC and FOPID (not in the paper):
+    /// beyond-pid.md and beyond-pid.json (the config's optimizer, seed 1).
+    #[arg(long)]
+    pub(crate) beyond_pid: bool,
 }
 
 /// Arguments of `config`.
@@ -84,6 +91,21 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
             bar.set_message("writing figures, CSV, results.json, report.md");
             write_report(&r, &args.out)
         });
+    let written = written.and_then(|mut files| {
+        if args.beyond_pid {
+            bar.set_message("beyond PID: ADRC and FOPID tuning and tracking");
+            let algorithm = config.optimizer.chosen()?;
+            let rows = delta_pid::reproduction::beyond_pid::beyond_pid(
+                &config.spec,
+                algorithm,
+                BEYOND_PID_SEED,
+                config.optimizer.generations,
+            )
+            .map_err(CliError::failed)?;
+            files.extend(crate::report::beyond_pid::write(&rows, &args.out)?);
+        }
+        Ok(files)
+    });
     bar.finish_and_clear();
     let files = written?;
     let mut out = format!(

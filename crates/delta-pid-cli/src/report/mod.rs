@@ -3,6 +3,7 @@
 //!
 //! Figures follow the paper's: blue is the robust PID, orange the baseline of \[2\].
 
+pub(crate) mod beyond_pid;
 pub(crate) mod figure;
 mod markdown;
 
