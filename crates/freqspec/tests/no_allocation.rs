@@ -60,6 +60,11 @@ fn evaluations_do_not_allocate() {
             black_box(&g);
         }
         black_box(spec.evaluate(&general).unwrap());
+        let adrc = Series::new(
+            freqspec::LinearAdrc::new(black_box(40.0), 200.0, 1.0).unwrap(),
+            DoubleIntegrator,
+        );
+        black_box(spec.evaluate(&adrc).unwrap());
         black_box(spec.evaluate(&tf).unwrap());
         // Issue 11: Routh on PID x rational plant, Nyquist on delayed and FOPID loops.
         use freqspec::ClosedLoopStability;

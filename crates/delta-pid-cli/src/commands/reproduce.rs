@@ -11,6 +11,9 @@ use crate::config::Config;
 use crate::error::CliError;
 use crate::report::write_report;
 
+/// The tuning seed of `--beyond-pid` (the one `docs/beyond-pid.md` reports).
+const BEYOND_PID_SEED: u64 = 1;
+
 /// Arguments of `reproduce`.
 #[derive(Debug, Args)]
 pub(crate) struct ReproduceArgs {
@@ -27,6 +30,10 @@ pub(crate) struct ReproduceArgs {
     /// No progress on stderr.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Also compare the PIDs with a flat-phase-tuned linear ADRC and FOPID (not in the paper):
+    /// beyond-pid.md and beyond-pid.json (the config's optimizer, seed 1).
+    #[arg(long)]
+    pub(crate) beyond_pid: bool,
 }
 
 /// Arguments of `config`.
@@ -106,6 +113,21 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
             beyond_the_paper(&config, staged.path(), &mut files)?;
             Ok(files)
         });
+    let written = written.and_then(|mut files| {
+        if args.beyond_pid {
+            bar.set_message("beyond PID: ADRC and FOPID tuning and tracking");
+            let algorithm = config.optimizer.chosen()?;
+            let rows = delta_pid::reproduction::beyond_pid::beyond_pid(
+                &config.spec,
+                algorithm,
+                BEYOND_PID_SEED,
+                config.optimizer.generations,
+            )
+            .map_err(CliError::failed)?;
+            files.extend(crate::report::beyond_pid::write(&rows, &args.out)?);
+        }
+        Ok(files)
+    });
     bar.finish_and_clear();
     let files = written.map_err(|e| staged.in_target(e))?;
     staged.commit()?;
