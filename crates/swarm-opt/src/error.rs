@@ -172,4 +172,10 @@ pub enum Error {
         /// The first offending index.
         index: usize,
     },
+    /// A benchmark function name that the suite does not know.
+    #[error("unknown benchmark function {name:?}")]
+    UnknownFunction {
+        /// The name given.
+        name: String,
+    },
 }

@@ -13,6 +13,7 @@ pub mod nelder_mead;
 pub mod nsga2;
 pub mod pso;
 pub mod psode;
+pub mod suite;
 
 mod algorithm;
 mod error;
