@@ -443,6 +443,9 @@ impl State for AnyState {
     fn is_converged(&self) -> bool {
         self.inner().is_converged()
     }
+    fn spread(&self) -> Option<f64> {
+        self.inner().spread()
+    }
 }
 
 impl Algorithm for AnyAlgorithm {

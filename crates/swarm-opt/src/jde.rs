@@ -205,6 +205,9 @@ impl State for JdeState {
     fn feasible_fraction(&self) -> f64 {
         self.population.feasible_fraction()
     }
+    fn spread(&self) -> Option<f64> {
+        self.population.spread()
+    }
 }
 
 impl Algorithm for Jde {

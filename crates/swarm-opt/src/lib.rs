@@ -24,6 +24,7 @@ mod population;
 mod problem;
 mod runner;
 mod state;
+mod wrappers;
 
 pub use algorithm::{Algorithm, AnyAlgorithm, AnyState};
 pub use cmaes::{CmaEs, CmaState, CmaStop};
@@ -40,5 +41,12 @@ pub use population::{Population, Rows, TrialRow};
 pub use problem::{Parallel, Problem, evaluate_point, validate_problem};
 pub use pso::{Pso, PsoSettings};
 pub use psode::{PsoDe, UpdateOrder};
-pub use runner::{GenerationRecord, Observer, PolishReport, Report, Runner, Termination};
+pub use runner::{GenerationRecord, Monitor, Observer, PolishReport, Report, Runner, Termination};
 pub use state::State;
+pub use wrappers::{FnProblem, Integral, NoConstraints, problem_fn};
+
+/// The random-number crates of the public API (`Rng` bounds, [`Runner::with_rng`]), re-exported
+/// so that users name the same versions.
+pub use rand;
+pub use rand_chacha;
+pub use rand_chacha::ChaCha8Rng;

@@ -318,6 +318,9 @@ impl State for LshadeState {
     fn feasible_fraction(&self) -> f64 {
         self.population.feasible_fraction()
     }
+    fn spread(&self) -> Option<f64> {
+        self.population.spread()
+    }
     /// The evaluation budget is spent.
     fn is_converged(&self) -> bool {
         self.population.evaluations() >= self.max_evaluations

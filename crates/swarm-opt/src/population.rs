@@ -771,4 +771,20 @@ impl State for Population {
     fn feasible_fraction(&self) -> f64 {
         Population::feasible_fraction(self)
     }
+    /// Over the personal bests (DE: the population).
+    fn spread(&self) -> Option<f64> {
+        let d = self.dim;
+        let n = Population::population(self);
+        let mut widest = 0.0f64;
+        for j in 0..d {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for i in 0..n {
+                let v = self.best_positions[i * d + j];
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            widest = widest.max(hi - lo);
+        }
+        Some(widest)
+    }
 }

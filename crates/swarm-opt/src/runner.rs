@@ -4,8 +4,10 @@
 use crate::handling::deb_better;
 use crate::nelder_mead::NelderMead;
 use crate::{Algorithm, Error, Problem, State, defaults};
+use core::ops::ControlFlow;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use std::time::{Duration, Instant};
 
 /// Why a run stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,6 +25,15 @@ pub enum Termination {
     Stagnation,
     /// The algorithm reported convergence by its own criterion ([`State::is_converged`]).
     Converged,
+    /// A monitor asked to stop ([`Runner::monitor`]).
+    Stopped,
+    /// The members' objectives collapsed: `mean − best ≤ atol + rtol·|best|`
+    /// ([`Runner::tolerance_f`]).
+    FunctionTolerance,
+    /// The members' spread fell to the tolerance ([`Runner::tolerance_x`]).
+    SpreadTolerance,
+    /// The wall-clock limit passed ([`Runner::time_limit`]).
+    TimeLimit,
 }
 
 /// One row of the history, recorded after initialisation (generation 0) and after every step.
@@ -100,6 +111,9 @@ pub struct PolishReport {
 /// An observer: called with each new history record and the state it describes.
 pub type Observer<'o, S> = Box<dyn FnMut(&GenerationRecord, &S) + 'o>;
 
+/// A monitor: an observer that can stop the run by returning [`ControlFlow::Break`].
+pub type Monitor<'o, S> = Box<dyn FnMut(&GenerationRecord, &S) -> ControlFlow<()> + 'o>;
+
 /// Runs an [`Algorithm`] on a [`Problem`] until a termination criterion holds.
 ///
 /// Defaults: seed 0 (ChaCha8), 50 generations (Table II), no evaluation budget, no target, no
@@ -136,6 +150,26 @@ pub struct Runner<'o, P, A: Algorithm, R = ChaCha8Rng> {
     observers: Vec<Observer<'o, A::State>>,
     polish: Option<NelderMead>,
     starts: Vec<f64>,
+    stops: Stops<'o, A::State>,
+}
+
+/// The optional stopping rules beyond the budgets (kept together so `with_rng` moves them at once).
+struct Stops<'o, S> {
+    monitors: Vec<Monitor<'o, S>>,
+    tolerance_f: Option<(f64, f64)>,
+    tolerance_x: Option<f64>,
+    time_limit: Option<Duration>,
+}
+
+impl<S> Default for Stops<'_, S> {
+    fn default() -> Self {
+        Self {
+            monitors: Vec::new(),
+            tolerance_f: None,
+            tolerance_x: None,
+            time_limit: None,
+        }
+    }
 }
 
 impl<P, A, R> core::fmt::Debug for Runner<'_, P, A, R>
@@ -153,6 +187,10 @@ where
             .field("stagnation", &self.stagnation)
             .field("observers", &self.observers.len())
             .field("polish", &self.polish)
+            .field("monitors", &self.stops.monitors.len())
+            .field("tolerance_f", &self.stops.tolerance_f)
+            .field("tolerance_x", &self.stops.tolerance_x)
+            .field("time_limit", &self.stops.time_limit)
             .finish_non_exhaustive()
     }
 }
@@ -172,6 +210,7 @@ impl<'o, P: Problem, A: Algorithm> Runner<'o, P, A> {
             observers: Vec::new(),
             polish: None,
             starts: Vec::new(),
+            stops: Stops::default(),
         }
     }
 
@@ -198,6 +237,7 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
             observers: self.observers,
             polish: self.polish,
             starts: self.starts,
+            stops: self.stops,
         }
     }
 
@@ -264,6 +304,79 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
         self
     }
 
+    /// Adds a monitor: an observer that stops the run by returning [`ControlFlow::Break`]
+    /// ([`Termination::Stopped`]; the report is that of the state it saw). Called after the
+    /// observers, in the order added.
+    ///
+    /// ```
+    /// use core::ops::ControlFlow;
+    /// use swarm_opt::{De, Runner, Termination, benchmarks::Sphere};
+    /// let r = Runner::new(Sphere::new(2), De::default())
+    ///     .max_generations(100)
+    ///     .monitor(|rec, _| if rec.generation == 7 { ControlFlow::Break(()) } else { ControlFlow::Continue(()) })
+    ///     .run()?;
+    /// assert_eq!((r.termination, r.generations), (Termination::Stopped, 7));
+    /// # Ok::<(), swarm_opt::Error>(())
+    /// ```
+    #[must_use]
+    pub fn monitor(
+        mut self,
+        monitor: impl FnMut(&GenerationRecord, &A::State) -> ControlFlow<()> + 'o,
+    ) -> Self {
+        self.stops.monitors.push(Box::new(monitor));
+        self
+    }
+
+    /// Stops when the members' objectives have collapsed onto the best, `mean − best ≤ atol +
+    /// rtol·|best|` with a feasible best (scipy's `tol`/`atol`, on [`State::mean_objective`]:
+    /// the personal bests, DE's population, CMA-ES's last samples, the simplex' vertices).
+    /// A state with a single member never has a spread of objectives, so this fires at once
+    /// for it.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`] for a negative or non-finite tolerance.
+    pub fn tolerance_f(mut self, atol: f64, rtol: f64) -> Result<Self, Error> {
+        for (name, value) in [("atol", atol), ("rtol", rtol)] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(Error::ParameterOutOfRange {
+                    name,
+                    value,
+                    range: "[0, inf)",
+                });
+            }
+        }
+        self.stops.tolerance_f = Some((atol, rtol));
+        Ok(self)
+    }
+
+    /// Stops when the members' spread ([`State::spread`]: the widest `max − min` over the
+    /// variables, in the problem's units) is at most `tolerance`. States without a population
+    /// (Nelder–Mead, CMA-ES, whose own TolX applies) report no spread, and this never fires.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`] for a negative or non-finite tolerance.
+    pub fn tolerance_x(mut self, tolerance: f64) -> Result<Self, Error> {
+        if !(tolerance.is_finite() && tolerance >= 0.0) {
+            return Err(Error::ParameterOutOfRange {
+                name: "tolerance_x",
+                value: tolerance,
+                range: "[0, inf)",
+            });
+        }
+        self.stops.tolerance_x = Some(tolerance);
+        Ok(self)
+    }
+
+    /// Stops once `limit` of wall-clock time has passed since `run` began (checked between
+    /// generations, after the other criteria). **A wall-clock limit breaks determinism**: where
+    /// the run stops depends on the machine's speed and load, so the same seed can give
+    /// different results; everything up to the stop is still the seeded sequence.
+    #[must_use]
+    pub fn time_limit(mut self, limit: Duration) -> Self {
+        self.stops.time_limit = Some(limit);
+        self
+    }
+
     /// After the run terminates, polishes its best point with `polish` (Nelder–Mead from that
     /// point, to its own convergence or evaluation budget; like scipy's `polish=True`). The
     /// polished point replaces the run's best if it is strictly better by Deb's rules; the
@@ -310,6 +423,7 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
         if self.max_generations.is_none() && self.max_evaluations.is_none() {
             return Err(Error::NoTermination);
         }
+        let started = Instant::now();
         let mut state = self
             .algorithm
             .init_from(&self.problem, &self.starts, &mut self.rng)?;
@@ -321,6 +435,13 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
             history.push(record);
             for observer in &mut self.observers {
                 observer(&record, &state);
+            }
+            let mut stop = false;
+            for monitor in &mut self.stops.monitors {
+                stop |= monitor(&record, &state).is_break();
+            }
+            if stop {
+                break Termination::Stopped;
             }
             let hit_target = self
                 .target
@@ -334,6 +455,20 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
             if self.stagnation.is_some_and(|k| since_improvement >= k) {
                 break Termination::Stagnation;
             }
+            let best = state.best_objective();
+            if self.stops.tolerance_f.is_some_and(|(atol, rtol)| {
+                state.best_is_feasible()
+                    && state.mean_objective() - best <= atol + rtol * best.abs()
+            }) {
+                break Termination::FunctionTolerance;
+            }
+            if self
+                .stops
+                .tolerance_x
+                .is_some_and(|t| state.spread().is_some_and(|s| s <= t))
+            {
+                break Termination::SpreadTolerance;
+            }
             if let Some(t) = budget_spent(
                 self.max_generations,
                 self.max_evaluations,
@@ -341,6 +476,13 @@ impl<'o, P: Problem, A: Algorithm, R: Rng> Runner<'o, P, A, R> {
                 state.evaluations(),
             ) {
                 break t;
+            }
+            if self
+                .stops
+                .time_limit
+                .is_some_and(|limit| started.elapsed() >= limit)
+            {
+                break Termination::TimeLimit;
             }
             self.algorithm
                 .step(&self.problem, &mut state, &mut self.rng)?;

@@ -68,4 +68,10 @@ pub trait State {
     fn is_converged(&self) -> bool {
         false
     }
+    /// The spread of the kept members in the problem's units: the largest, over the variables,
+    /// of `max − min` across the members (for [`Runner::tolerance_x`](crate::Runner::tolerance_x)).
+    /// Defaults to `None` (no population: the criterion never fires).
+    fn spread(&self) -> Option<f64> {
+        None
+    }
 }

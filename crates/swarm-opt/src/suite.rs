@@ -29,10 +29,10 @@
 //!
 //! ```
 //! use swarm_opt::suite::{Function, SuiteProblem};
-//! use swarm_opt::{Jde, Problem, Runner};
+//! use swarm_opt::{CmaEs, Problem, Runner};
 //! let p = SuiteProblem::new(Function::Sphere, 10, 1)?;
 //! assert_eq!(p.objective(p.optimum()), 0.0);
-//! let r = Runner::new(&p, Jde::default()).unlimited_generations().max_evaluations(20_000).seed(3).run()?;
+//! let r = Runner::new(&p, CmaEs::default()).unlimited_generations().max_evaluations(20_000).seed(3).run()?;
 //! assert!(p.error(r.objective) < 1e-8);
 //! # Ok::<(), swarm_opt::Error>(())
 //! ```
