@@ -19,7 +19,9 @@ use delta_pid::simulation::{
     DEFAULT_NOISE_SEED, Scenario, ScenarioKind, SinusoidalDisturbance, TABLE_VI_NOISE_AMPLITUDE,
     Timing,
 };
-use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, De, NelderMead, Pso, PsoDe};
+use delta_pid::swarm_opt::{
+    AnyAlgorithm, CmaEs, ConstraintHandling, De, Jde, Lshade, NelderMead, Pso, PsoDe,
+};
 use delta_pid::tuning::{GainBounds, SearchScale, TuningConfig};
 use serde::{Deserialize, Serialize};
 
@@ -121,7 +123,11 @@ impl RobotConfig {
 /// Each algorithm's section is swarm-opt's own settings type, deserialized (and validated by
 /// swarm-opt's rules) directly: `[optimizer.pso_de]` (population, boundary, constraints, order),
 /// `[optimizer.pso_de.swarm]` (chi, c1, c2, velocity_clamp), `[optimizer.pso_de.variation]` (f,
-/// cr, strategy), likewise `[optimizer.pso]`, `[optimizer.de]`, and `[optimizer.nelder_mead]`.
+/// cr, strategy), likewise `[optimizer.pso]`, `[optimizer.de]`, and `[optimizer.nelder_mead]`;
+/// beyond the paper `[optimizer.jde]` (population, tau1, tau2, f_lower, f_upper, f_initial,
+/// cr_initial, boundary, constraints), `[optimizer.lshade]` (population, memory_size, p,
+/// archive_rate, max_evaluations, constraints) and `[optimizer.cmaes]` (population, sigma,
+/// restarts, active).
 /// Boundary handling: `"clamp"`, `"reflect"` or `"resample"`; constraint handling: `"deb"` or
 /// `{ resample = { max_retries = 20 } }` (the paper's steps 2, 6, 13); DE strategy:
 /// `"rand1-bin"`, `"best1-bin"` or `"current-to-best1-bin"`; PSO-DE order: `"asynchronous"`
@@ -129,8 +135,8 @@ impl RobotConfig {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub(crate) struct OptimizerConfig {
-    /// The algorithm `tune` uses: `"pso-de"` (default), `"pso"`, `"de"` or `"nelder-mead"`,
-    /// with its section below. The study of Fig. 5 runs PSO-DE, PSO and DE.
+    /// The algorithm `tune` uses: `"pso-de"` (default), `"pso"`, `"de"`, `"nelder-mead"`,
+    /// `"jde"`, `"lshade"` or `"cmaes"`, with its section below. The study of Fig. 5 runs PSO-DE, PSO and DE.
     pub(crate) algorithm: String,
     /// g_max, generations.
     pub(crate) generations: usize,
@@ -146,6 +152,12 @@ pub(crate) struct OptimizerConfig {
     pub(crate) de: De,
     /// Nelder–Mead.
     pub(crate) nelder_mead: NelderMead,
+    /// jDE (Brest et al. 2006).
+    pub(crate) jde: Jde,
+    /// L-SHADE (Tanabe & Fukunaga 2014).
+    pub(crate) lshade: Lshade,
+    /// CMA-ES with IPOP restarts.
+    pub(crate) cmaes: CmaEs,
 }
 
 impl Default for OptimizerConfig {
@@ -160,6 +172,9 @@ impl Default for OptimizerConfig {
             pso: Pso::TABLE_II,
             de: De::TABLE_II,
             nelder_mead: NelderMead::DEFAULT,
+            jde: Jde::default(),
+            lshade: Lshade::default(),
+            cmaes: CmaEs::default(),
         }
     }
 }
@@ -182,6 +197,9 @@ impl OptimizerConfig {
             AnyAlgorithm::De(_) => self.de.into(),
             AnyAlgorithm::PsoDe(_) => self.pso_de.into(),
             AnyAlgorithm::NelderMead(_) => self.nelder_mead.into(),
+            AnyAlgorithm::Jde(_) => self.jde.into(),
+            AnyAlgorithm::Lshade(_) => self.lshade.into(),
+            AnyAlgorithm::CmaEs(_) => self.cmaes.into(),
             other => other,
         }
     }
@@ -630,6 +648,39 @@ mod tests {
                 Config::from_toml_str(&format!("[optimizer]\nalgorithm = \"{name}\"\n")).unwrap();
             let expected: AnyAlgorithm = name.parse().unwrap();
             assert_eq!(c.optimizer.chosen().unwrap(), expected, "{name}");
+        }
+    }
+
+    #[test]
+    fn jde_lshade_cmaes_sections_reach_the_algorithm() {
+        let c = Config::from_toml_str(
+            "[optimizer]\nalgorithm = \"jde\"\n[optimizer.jde]\npopulation = 30\ntau1 = 0.2\n\
+             [optimizer.lshade]\nmemory_size = 5\n[optimizer.cmaes]\nsigma = 0.2\nrestarts = 2\n",
+        )
+        .unwrap();
+        let jde = Jde::default()
+            .with_population(30)
+            .unwrap()
+            .with_tau(0.2, 0.1)
+            .unwrap();
+        assert_eq!(c.optimizer.chosen().unwrap(), jde.into());
+        let lshade = Lshade::default().with_memory_size(5).unwrap();
+        assert_eq!(
+            c.optimizer.settings_of(Lshade::default().into()),
+            lshade.into()
+        );
+        let cmaes = CmaEs::default().with_sigma(0.2).unwrap().with_restarts(2);
+        assert_eq!(
+            c.optimizer.settings_of(CmaEs::default().into()),
+            cmaes.into()
+        );
+        // swarm-opt's rules validate these sections too.
+        for bad in [
+            "[optimizer.jde]\ntau1 = 1.5\n",
+            "[optimizer.lshade]\np = 0.0\n",
+            "[optimizer.cmaes]\nsigma = -1.0\n",
+        ] {
+            assert!(Config::from_toml_str(bad).is_err(), "{bad}");
         }
     }
 

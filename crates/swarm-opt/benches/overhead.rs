@@ -3,7 +3,12 @@
 //! bookkeeping; and the paper's tuning run (PSO-DE, NP 50, 50 generations) on a 3-D problem
 //! whose evaluation costs about 1 µs.
 //!
+//! Group `overhead_d30`: every algorithm for 30 000 evaluations of sphere-30 (about 10 ns an
+//! evaluation, timed alone as `sphere30_one_evaluation`), reported per evaluation (criterion's
+//! throughput): the optimizer's own cost per evaluation at D = 30.
+//!
 //! `cargo bench -p swarm-opt --bench overhead -- --warm-up-time 1 --measurement-time 3`
+//! `cargo bench -p swarm-opt --bench overhead -- overhead_d30`
 
 use criterion::Criterion;
 use std::hint::black_box;
@@ -110,8 +115,48 @@ fn microsecond_evaluations(c: &mut Criterion) {
     group.finish();
 }
 
+fn overhead_d30(c: &mut Criterion) {
+    const EVALUATIONS: usize = 30_000;
+    let problem = Sphere::new(30);
+    let mut group = c.benchmark_group("overhead_d30");
+    group.bench_function("sphere30_one_evaluation", |b| {
+        b.iter(|| problem.objective(black_box(&[0.5; 30])));
+    });
+    for name in [
+        "pso",
+        "de",
+        "pso-de",
+        "jde",
+        "lshade",
+        "cmaes",
+        "nelder-mead",
+    ] {
+        let algorithm: AnyAlgorithm = match name.parse().expect("a name") {
+            AnyAlgorithm::Lshade(l) => l
+                .with_max_evaluations(EVALUATIONS)
+                .expect("budget > 0")
+                .into(),
+            other => other,
+        };
+        let run = || {
+            Runner::new(black_box(&problem), algorithm)
+                .seed(black_box(7))
+                .unlimited_generations()
+                .max_evaluations(EVALUATIONS)
+                .run()
+                .map(|r| r.evaluations)
+        };
+        // The throughput is the run's own count (a run overshoots by less than a generation).
+        let used = run().expect("valid settings");
+        group.throughput(criterion::Throughput::Elements(used as u64));
+        group.bench_function(name, |b| b.iter(run));
+    }
+    group.finish();
+}
+
 fn main() {
     let mut c = Criterion::default().configure_from_args();
+    overhead_d30(&mut c);
     table_ii_run(&mut c);
     microsecond_evaluations(&mut c);
     c.final_summary();

@@ -14,8 +14,9 @@ use crate::error::CliError;
 /// Arguments of `tune`.
 #[derive(Debug, Args)]
 pub(crate) struct TuneArgs {
-    /// Optimizer: pso-de (the paper's hybrid), pso, de or nelder-mead, with the config's settings
-    /// for it (`[optimizer.pso_de]`, ...; default: the config's `optimizer.algorithm`, pso-de).
+    /// Optimizer: pso-de (the paper's hybrid), pso, de, nelder-mead, or beyond the paper jde,
+    /// lshade or cmaes, with the config's settings for it (`[optimizer.pso_de]`,
+    /// `[optimizer.jde]`, ...; default: the config's `optimizer.algorithm`, pso-de).
     #[arg(long, value_parser = parse_algorithm)]
     pub(crate) algorithm: Option<AnyAlgorithm>,
     /// Seed of the ChaCha8 generator (same seed, same result).

@@ -1,0 +1,88 @@
+//! Eq. 29 at the paper's budget: every swarm-opt algorithm on the paper's (Kp, Ti, Td) box,
+//! searched on the generic logarithmic scale, with 2 550 evaluations (NP 50 × 51 generations of
+//! Table II), over 50 seeds. A run succeeds when it ends feasible (every spec with the facade's
+//! margin) with a cost within 1 % of [`BEST_KNOWN`]'s.
+//!
+//! ```text
+//! cargo run --release -p delta-pid --example eq29_budget
+//! cargo run --release -p delta-pid --example eq29_budget -- --seeds 20 --budget 2550 --algorithms de,jde
+//! ```
+//!
+//! Every algorithm gets the same evaluation budget (checked between generations, so a run may
+//! overshoot by less than one generation; L-SHADE gets it as its own `max_evaluations`, so its
+//! population shrinks over exactly this budget; PSO-DE's extra DE steps count as evaluations).
+
+use delta_pid::freqspec::LoopSpec;
+use delta_pid::swarm_opt::{AnyAlgorithm, Problem, Runner};
+use delta_pid::tuning::{
+    BEST_KNOWN, Eq23Pid, FlatPhase, GainBounds, NUM_CONSTRAINTS, SearchScale, TuningProblem,
+};
+
+fn main() {
+    let mut seeds = 50u64;
+    let mut budget = 2_550usize;
+    let mut algorithms = "pso-de,pso,de,jde,lshade,cmaes,nelder-mead".to_owned();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let value = args.next().unwrap_or_default();
+        match a.as_str() {
+            "--seeds" => seeds = value.parse().expect("--seeds N"),
+            "--budget" => budget = value.parse().expect("--budget N"),
+            "--algorithms" => algorithms = value,
+            other => {
+                eprintln!("unknown argument {other}");
+                std::process::exit(2);
+            }
+        }
+    }
+    let problem = TuningProblem::with(
+        Eq23Pid::new(GainBounds::paper(), SearchScale::Logarithmic),
+        FlatPhase::new(LoopSpec::paper()),
+    );
+    let mut g = [0.0; NUM_CONSTRAINTS];
+    let best = problem.evaluate(&BEST_KNOWN.as_array().map(f64::ln), &mut g);
+    println!(
+        "eq. 29, log scale, budget {budget} evaluations, {seeds} seeds; BEST_KNOWN cost {best:.6}"
+    );
+    println!();
+    println!(
+        "| algorithm | success (cost ≤ 1.01 · best known, feasible) | median cost | worst cost | median evaluations |"
+    );
+    println!("|---|---|---|---|---|");
+    for name in algorithms.split(',') {
+        let a: AnyAlgorithm = name.parse().expect("an algorithm name");
+        let a = match a {
+            AnyAlgorithm::Lshade(l) => l.with_max_evaluations(budget).expect("budget > 0").into(),
+            other => other,
+        };
+        let mut costs = Vec::new();
+        let mut evaluations = Vec::new();
+        let mut ok = 0;
+        for seed in 0..seeds {
+            let r = Runner::new(&problem, a)
+                .seed(seed)
+                .unlimited_generations()
+                .max_evaluations(budget)
+                .run()
+                .expect("valid settings");
+            let cost = if r.feasible {
+                r.objective
+            } else {
+                f64::INFINITY
+            };
+            ok += usize::from(cost <= 1.01 * best);
+            costs.push(cost);
+            evaluations.push(r.evaluations);
+        }
+        costs.sort_by(f64::total_cmp);
+        evaluations.sort_unstable();
+        println!(
+            "| {} | {ok}/{seeds} ({:.0} %) | {:.6} | {:.6} | {} |",
+            a.key(),
+            100.0 * ok as f64 / seeds as f64,
+            costs[costs.len() / 2],
+            costs[costs.len() - 1],
+            evaluations[evaluations.len() / 2]
+        );
+    }
+}
