@@ -6,6 +6,7 @@
 //! ```text
 //! cargo run --release -p delta-pid --example eq29_budget
 //! cargo run --release -p delta-pid --example eq29_budget -- --seeds 20 --budget 2550 --algorithms de,jde
+//! cargo run --release -p delta-pid --example eq29_budget -- --algorithms lshade,cmaes --population 20
 //! ```
 //!
 //! Every algorithm gets the same evaluation budget (checked between generations, so a run may
@@ -22,6 +23,7 @@ fn main() {
     let mut seeds = 50u64;
     let mut budget = 2_550usize;
     let mut algorithms = "pso-de,pso,de,jde,lshade,cmaes,nelder-mead".to_owned();
+    let mut population: Option<usize> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -29,6 +31,7 @@ fn main() {
             "--seeds" => seeds = value.parse().expect("--seeds N"),
             "--budget" => budget = value.parse().expect("--budget N"),
             "--algorithms" => algorithms = value,
+            "--population" => population = Some(value.parse().expect("--population N")),
             other => {
                 eprintln!("unknown argument {other}");
                 std::process::exit(2);
@@ -51,6 +54,10 @@ fn main() {
     println!("|---|---|---|---|---|");
     for name in algorithms.split(',') {
         let a: AnyAlgorithm = name.parse().expect("an algorithm name");
+        let a = match population {
+            Some(n) => a.with_population(n).expect("a valid population"),
+            None => a,
+        };
         let a = match a {
             AnyAlgorithm::Lshade(l) => l.with_max_evaluations(budget).expect("budget > 0").into(),
             other => other,
