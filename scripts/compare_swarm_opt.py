@@ -239,6 +239,9 @@ def main():
     ap.add_argument("--swarm-json", default="",
                     help="swarm-opt runs from `cec_suite --json` (default: run it with cargo)")
     ap.add_argument("--swarm-threads", type=int, default=1)
+    ap.add_argument("--table-only", action="store_true",
+                    help="print the table from --out (and other --merge files) without running")
+    ap.add_argument("--merge", default="", help="more results files (comma-separated) to read")
     ap.add_argument("--out", default="compare_results.json",
                     help="external runs, rewritten after every cell (resumable)")
     args = ap.parse_args()
@@ -248,7 +251,7 @@ def main():
     work = os.path.dirname(os.path.abspath(args.out))
     suite = args.suite or os.path.join(work, "swarm_suite.json")
     cargo = ["cargo", "run", "--release", "-q", "-p", "swarm-opt", "--example", "cec_suite", "--"]
-    if not args.suite:
+    if not args.suite and not args.table_only:
         subprocess.check_call(cargo + ["--export", suite, "--dims", args.dims, "--seeds", "0"],
                               cwd=ROOT)
     instances = [Instance(d) for d in json.load(open(suite))]
@@ -256,7 +259,7 @@ def main():
     instances = [i for i in instances if i.dim in dims and (wanted is None or i.name in wanted)]
 
     swarm_json = args.swarm_json or os.path.join(work, "swarm_runs.json")
-    if not args.swarm_json:
+    if not args.swarm_json and not args.table_only:
         t = time.time()
         subprocess.check_call(cargo + ["--dims", args.dims, "--seeds", str(args.seeds),
                                        "--threads", str(args.swarm_threads),
@@ -276,7 +279,9 @@ def main():
     external = [a for a in args.algorithms.split(",") if have_pygmo or not a.startswith("pygmo")]
 
     results = json.load(open(args.out)) if os.path.exists(args.out) else {}
-    for inst in instances:
+    for extra in filter(None, args.merge.split(",")):
+        results.update(json.load(open(extra)))
+    for inst in instances if not args.table_only else []:
         budget = 10_000 * inst.dim
         for a in external:
             key = f"{inst.name}/{inst.dim}/{a}"
