@@ -79,6 +79,13 @@ pub enum FreqSpecError {
         /// Where (rad/s).
         omega: f64,
     },
+    /// A time response was asked of an unstable (or marginally stable) system, or diverged
+    /// within the requested horizon.
+    #[error("the system is unstable (largest pole real part {max_real_part}); no step response")]
+    UnstableLoop {
+        /// The largest real part of the poles (≥ −10⁻⁹·|p| for the offending pole).
+        max_real_part: f64,
+    },
 }
 
 /// Shorthand for `Result<T, FreqSpecError>`.

@@ -4,12 +4,15 @@ pub mod analysis;
 mod bode;
 mod error;
 mod fopid;
+mod lti;
+mod pade;
 mod pid;
 mod pid_loop;
 mod poly;
 mod quadrature;
 mod response;
 mod spec;
+mod step;
 mod tf;
 
 pub use analysis::{Crossing, Crossings, FrequencyGrid, Margins, Peak};
@@ -21,7 +24,9 @@ pub use controllers::{
     OustaloupBand, ParallelPid, ROBUST_PID_EQ32, StandardPid, angel_viola_2018, eq23_filter,
 };
 pub use error::{FreqSpecError, Result};
+pub use lti::{feedback, polynomial_roots};
 pub use num_complex::Complex64;
+pub use pade::MAX_PADE_ORDER;
 pub use pid_loop::PidLoop;
 pub use response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, PHASE_ANCHOR_OMEGA, Series,
@@ -29,5 +34,8 @@ pub use response::{
 };
 pub use spec::{
     Constraint, ConstraintKind, Constraints, LoopSpec, LoopSpecBuilder, MAX_CONSTRAINTS, SpecReport,
+};
+pub use step::{
+    MAX_STEP_SAMPLES, StepMetrics, StepOptions, StepResponse, load_disturbance_step, reference_step,
 };
 pub use tf::TransferFunction;
