@@ -14,9 +14,9 @@ use crate::error::{FreqSpecError, Result};
 use crate::tf::TransferFunction;
 
 /// Largest Padé order accepted by [`TransferFunction::pade`]. Beyond about 10 the coefficients
-/// span so many decades that the polynomial roots lose accuracy (MATLAB warns from 10 on); a
-/// delayed loop's step response changes by less than 1e-3 in IAE between orders 6 and 8 already
-/// (see the crate's README).
+/// span so many decades that the polynomial roots lose accuracy (MATLAB warns from 10 on). For
+/// a PI loop on e^{−0.5 s}/(s + 1), the load-step IAE moves by 8.6e-4 relative from order 6 to 8
+/// (`tests/step_response.rs`).
 pub const MAX_PADE_ORDER: usize = 12;
 
 /// The Padé coefficients c₀…cₙ of order `n` (lowest power of sL first).

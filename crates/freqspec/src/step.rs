@@ -10,9 +10,14 @@
 //! for a step; C.-T. Chen, *Linear System Theory and Design*, 3rd ed., Oxford 1999, §4.2.1). The
 //! matrix exponential is `nalgebra`'s scaling-and-squaring Padé algorithm (A. H. Al-Mohy and
 //! N. J. Higham, *SIAM J. Matrix Anal. Appl.* 31 (2009) 970–989). The samples are therefore
-//! exact up to rounding; the metrics between samples are interpolated: rise and settling times
-//! linearly, the peak by a parabola through the three samples around it, the IAE by the
-//! trapezoidal rule with each sign change of the error split at its linear zero.
+//! exact up to rounding, and so are the metrics between samples: one more state integrates
+//! y − y(∞), and the state at any time between two samples is the exact discretisation over the
+//! fraction of the step, so level crossings (rise and settling times, the zeros of y − y(∞)) and
+//! the peak (dy/dt = 0) are found by safeguarded Newton iterations on the exact response, and the
+//! IAE is the sum of |∫(y − y(∞))| between consecutive sign changes. (A sign change missed
+//! because y − y(∞) crosses zero twice between two samples would count as cancelling area; the
+//! default grid has at least 4 samples per radian of the fastest pole, which makes that
+//! unlikely.)
 //!
 //! **Conventions** (those of MATLAB's `stepinfo`, except the IAE): the final value is the exact DC
 //! gain H(0); the peak is max |y|; the overshoot is 100·(max y·sgn y(∞) − |y(∞)|)/|y(∞)| % (0 when
@@ -104,6 +109,11 @@ impl StepOptions {
 pub struct StepResponse {
     time: Vec<f64>,
     output: Vec<f64>,
+    /// Every sample's state (row-major, `realisation.dim()` per sample), for exact evaluation
+    /// between samples.
+    states: Vec<f64>,
+    realisation: Realisation,
+    dt: f64,
     final_value: f64,
     poles: Vec<Complex64>,
     stable: bool,
@@ -127,6 +137,10 @@ pub struct StepMetrics {
     pub settling_time: Option<f64>,
     /// ∫₀^T |y − y(∞)| dt over the horizon T.
     pub iae: f64,
+    /// ∫₀^T (y − y(∞)) dt over the horizon T, signed. For a unit load step under a controller
+    /// with integral action Kp/(Ti s) it tends to Ti/Kp as T → ∞ (the classical IE = Ti/Kp: the
+    /// integral term must end at u = −1).
+    pub integral_error: f64,
     /// The horizon T (s).
     pub horizon: f64,
 }
@@ -139,29 +153,32 @@ fn max_real_part(poles: &[Complex64]) -> f64 {
     poles.iter().map(|p| p.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The exactly discretised controllable canonical realisation of a transfer function, in scaled
-/// time t̃ = ω₀ t.
-struct Discrete {
+/// The controllable canonical realisation of a transfer function in scaled time t̃ = ω₀ t, with
+/// one more state I, dI/dt̃ = (y − y_ref)/ω₀, so that I(t) = ∫₀ᵗ (y − y_ref) dt exactly.
+#[derive(Debug, Clone, PartialEq)]
+struct Realisation {
+    /// Number of states of the transfer function (the degree of its denominator).
     n: usize,
-    /// Φ, row-major n × n.
-    phi: Vec<f64>,
-    /// Γ (n).
-    gamma: Vec<f64>,
+    /// Monic scaled denominator, ascending: ã₀ … ã_{n−1}.
+    a: Vec<f64>,
     /// Output row C (n).
     c: Vec<f64>,
     /// Feed-through D.
     d: f64,
+    /// Time scale ω₀ (rad/s).
+    omega0: f64,
+    /// The level the integral state integrates the output about.
+    y_ref: f64,
 }
 
-impl Discrete {
-    fn new(tf: &TransferFunction, omega0: f64, dt: f64) -> Self {
+impl Realisation {
+    fn new(tf: &TransferFunction, omega0: f64, y_ref: f64) -> Self {
         let den = tf.denominator();
         let num = tf.numerator();
         let n = den.len() - 1;
         let lead = den[0];
-        // Ascending, monic, scaled: ã_k = a_k / (a_n ω₀^{n−k}), the same for b.
+        // Coefficient of s^k, divided by a_n ω₀^{n−k} (H(ω₀ s̃) made monic).
         let scaled = |p: &[f64], k: usize| -> f64 {
-            // Coefficient of s^k of p (highest power first, len ≤ n + 1).
             let len = p.len();
             if k >= len {
                 return 0.0;
@@ -171,61 +188,104 @@ impl Discrete {
         let a: Vec<f64> = (0..n).map(|k| scaled(den, k)).collect();
         let d = scaled(num, n);
         let c: Vec<f64> = (0..n).map(|k| scaled(num, k) - d * a[k]).collect();
-        let h = dt * omega0;
-        let mut m = DMatrix::<f64>::zeros(n + 1, n + 1);
-        for i in 0..n.saturating_sub(1) {
-            m[(i, i + 1)] = h;
-        }
-        if n > 0 {
-            for (k, ak) in a.iter().enumerate() {
-                m[(n - 1, k)] = -ak * h;
-            }
-            m[(n - 1, n)] = h;
-        }
-        let e = if n > 0 { m.exp() } else { m };
-        let mut phi = vec![0.0; n * n];
-        let mut gamma = vec![0.0; n];
-        for i in 0..n {
-            for j in 0..n {
-                phi[i * n + j] = e[(i, j)];
-            }
-            gamma[i] = e[(i, n)];
-        }
         Self {
             n,
-            phi,
-            gamma,
+            a,
             c,
             d,
+            omega0,
+            y_ref,
         }
     }
 
-    /// Fills `out` with y at t = k·dt from x(0) = 0, unit step input; `false` on a non-finite value.
-    fn simulate(&self, out: &mut [f64]) -> bool {
-        let n = self.n;
-        let mut x = vec![0.0; n];
-        let mut next = vec![0.0; n];
-        for y in out.iter_mut() {
-            let mut v = self.d;
-            for (ci, xi) in self.c.iter().zip(&x) {
-                v += ci * xi;
-            }
-            if !v.is_finite() {
-                return false;
-            }
-            *y = v;
-            for (i, nx) in next.iter_mut().enumerate() {
-                let row = &self.phi[i * n..(i + 1) * n];
-                let mut acc = self.gamma[i];
-                for (p, xj) in row.iter().zip(&x) {
-                    acc += p * xj;
-                }
-                *nx = acc;
-            }
-            core::mem::swap(&mut x, &mut next);
-        }
-        true
+    /// Number of states including the integral.
+    fn dim(&self) -> usize {
+        self.n + 1
     }
+
+    /// Exact discretisation over a scaled step h̃ for a unit step input: (Φ row-major, Γ).
+    fn discretise(&self, h: f64) -> (Vec<f64>, Vec<f64>) {
+        let (n, m) = (self.n, self.dim());
+        let mut mat = DMatrix::<f64>::zeros(m + 1, m + 1);
+        for i in 0..n.saturating_sub(1) {
+            mat[(i, i + 1)] = h;
+        }
+        if n > 0 {
+            for (k, ak) in self.a.iter().enumerate() {
+                mat[(n - 1, k)] = -ak * h;
+            }
+            mat[(n - 1, m)] = h;
+        }
+        for (k, ck) in self.c.iter().enumerate() {
+            mat[(n, k)] = ck / self.omega0 * h;
+        }
+        mat[(n, m)] = (self.d - self.y_ref) / self.omega0 * h;
+        let e = mat.exp();
+        let mut phi = vec![0.0; m * m];
+        let mut gamma = vec![0.0; m];
+        for i in 0..m {
+            for j in 0..m {
+                phi[i * m + j] = e[(i, j)];
+            }
+            gamma[i] = e[(i, m)];
+        }
+        (phi, gamma)
+    }
+
+    fn output(&self, z: &[f64]) -> f64 {
+        self.d + self.c.iter().zip(z).map(|(c, x)| c * x).sum::<f64>()
+    }
+
+    /// ẋ (scaled time) at state `z` with unit input.
+    fn derivative(&self, x: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        if n > 0 {
+            out[..n - 1].copy_from_slice(&x[1..n]);
+            out[n - 1] = 1.0 - self.a.iter().zip(x).map(|(a, xi)| a * xi).sum::<f64>();
+        }
+    }
+
+    /// y, dy/dt and d²y/dt² (physical time) at state `z`.
+    fn output_derivatives(&self, z: &[f64]) -> (f64, f64, f64) {
+        let n = self.n;
+        let mut v = vec![0.0; n];
+        self.derivative(&z[..n], &mut v);
+        // d/dt̃ (A x + B) = A (A x + B), i.e. the companion map applied without the input.
+        let mut w = vec![0.0; n];
+        if n > 0 {
+            w[..n - 1].copy_from_slice(&v[1..n]);
+            w[n - 1] = -self.a.iter().zip(&v).map(|(a, vi)| a * vi).sum::<f64>();
+        }
+        let dot = |u: &[f64]| self.c.iter().zip(u).map(|(c, x)| c * x).sum::<f64>();
+        (
+            self.output(z),
+            self.omega0 * dot(&v),
+            self.omega0 * self.omega0 * dot(&w),
+        )
+    }
+}
+
+/// Steps x_{k+1} = Φ x_k + Γ from x₀ = 0, storing every state (row k at `k·dim`); `false` on a
+/// non-finite value.
+fn simulate(dim: usize, phi: &[f64], gamma: &[f64], states: &mut [f64]) -> bool {
+    states[..dim].fill(0.0);
+    let steps = states.len() / dim;
+    for k in 1..steps {
+        let (done, rest) = states.split_at_mut(k * dim);
+        let prev = &done[(k - 1) * dim..];
+        for (i, out) in rest[..dim].iter_mut().enumerate() {
+            let row = &phi[i * dim..(i + 1) * dim];
+            let mut acc = gamma[i];
+            for (p, xj) in row.iter().zip(prev) {
+                acc += p * xj;
+            }
+            *out = acc;
+        }
+        if rest[..dim].iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+    }
+    true
 }
 
 impl TransferFunction {
@@ -263,6 +323,8 @@ impl TransferFunction {
             }
         };
         let final_value = if stable { self.dc_gain() } else { f64::NAN };
+        let real = Realisation::new(self, omega0, if stable { final_value } else { 0.0 });
+        let dim = real.dim();
         let mut doublings = 0;
         loop {
             let samples = options.samples.unwrap_or_else(|| {
@@ -274,15 +336,19 @@ impl TransferFunction {
                 }
             });
             let dt = horizon / samples as f64;
-            let sys = Discrete::new(self, omega0, dt);
-            let mut output = vec![0.0; samples + 1];
-            if !sys.simulate(&mut output) {
+            let (phi, gamma) = real.discretise(omega0 * dt);
+            let mut states = vec![0.0; (samples + 1) * dim];
+            if !simulate(dim, &phi, &gamma, &mut states) {
                 return Err(unstable());
             }
+            let output = states.chunks_exact(dim).map(|z| real.output(z)).collect();
             let time = (0..=samples).map(|k| k as f64 * dt).collect();
             let response = StepResponse {
                 time,
                 output,
+                states,
+                realisation: real.clone(),
+                dt,
                 final_value,
                 poles: poles.clone(),
                 stable,
@@ -374,10 +440,6 @@ impl StepResponse {
         self.time[self.time.len() - 1]
     }
 
-    fn dt(&self) -> f64 {
-        self.time[1] - self.time[0]
-    }
-
     /// The half-width of the settling band: 2 % of |y(∞)|, or of the peak when y(∞) = 0.
     fn band(&self) -> f64 {
         let peak = self.output.iter().fold(0.0_f64, |m, y| m.max(y.abs()));
@@ -393,6 +455,98 @@ impl StepResponse {
         (last - self.final_value).abs() <= self.band()
     }
 
+    /// The state at time `t` (exact: the discretisation from the sample before `t`).
+    fn state_at(&self, t: f64) -> Vec<f64> {
+        let dim = self.realisation.dim();
+        let last = self.time.len() - 1;
+        let k = ((t / self.dt).floor().max(0.0) as usize).min(last);
+        let z = &self.states[k * dim..(k + 1) * dim];
+        let tau = self.realisation.omega0 * (t - self.time[k]);
+        if tau == 0.0 {
+            return z.to_vec();
+        }
+        let (phi, gamma) = self.realisation.discretise(tau);
+        (0..dim)
+            .map(|i| {
+                gamma[i]
+                    + phi[i * dim..(i + 1) * dim]
+                        .iter()
+                        .zip(z)
+                        .map(|(p, x)| p * x)
+                        .sum::<f64>()
+            })
+            .collect()
+    }
+
+    /// The time in [t_k, t_{k+1}] where y = `level` (y − level changes sign there), by Newton's
+    /// method on the exact response, safeguarded by bisection.
+    fn crossing(&self, k: usize, level: f64) -> f64 {
+        let (mut a, mut b) = (self.time[k], self.time[k + 1]);
+        let (fa, fb) = (self.output[k] - level, self.output[k + 1] - level);
+        if fa == 0.0 {
+            return a;
+        }
+        if fb == 0.0 {
+            return b;
+        }
+        let rising = fb > fa;
+        let mut t = a + (b - a) * fa / (fa - fb);
+        for _ in 0..30 {
+            let (y, dy, _) = self.realisation.output_derivatives(&self.state_at(t));
+            let f = y - level;
+            if f == 0.0 {
+                return t;
+            }
+            if (f > 0.0) == rising {
+                b = t;
+            } else {
+                a = t;
+            }
+            let newton = t - f / dy;
+            let next = if newton.is_finite() && newton > a && newton < b {
+                newton
+            } else {
+                0.5 * (a + b)
+            };
+            if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(self.dt) {
+                return next;
+            }
+            t = next;
+        }
+        t
+    }
+
+    /// The extremum of `sign`·y near sample `i` (an interior local maximum of the samples), by
+    /// Newton's method on dy/dt = 0 from the parabola's vertex, kept within the neighbouring
+    /// samples; falls back to the sample. Returns (time, value).
+    fn extremum(&self, i: usize, sign: f64) -> (f64, f64) {
+        let (t_i, y_i) = (self.time[i], self.output[i]);
+        if i == 0 || i + 1 >= self.output.len() {
+            return (t_i, y_i);
+        }
+        let (lo, hi) = (self.time[i - 1], self.time[i + 1]);
+        let (t0, _) = refine_extremum(&self.output, i, self.dt);
+        let mut t = t0;
+        for _ in 0..20 {
+            let (_, dy, ddy) = self.realisation.output_derivatives(&self.state_at(t));
+            let next = t - dy / ddy;
+            if !(next.is_finite() && next > lo && next < hi) || ddy * sign >= 0.0 {
+                break;
+            }
+            let done = (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(self.dt);
+            t = next;
+            if done {
+                break;
+            }
+        }
+        let y = self.realisation.output(&self.state_at(t));
+        if y * sign >= y_i * sign {
+            (t, y)
+        } else {
+            (t_i, y_i)
+        }
+    }
+
     /// The metrics (see the [module docs](self)).
     ///
     /// # Errors
@@ -405,7 +559,8 @@ impl StepResponse {
         }
         let y = &self.output;
         let yf = self.final_value;
-        let dt = self.dt();
+        let dim = self.realisation.dim();
+        let integral = |k: usize| self.states[k * dim + dim - 1];
         let peak_abs = y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
         let nonzero_final = yf.abs() > 1e-9 * peak_abs;
 
@@ -414,11 +569,19 @@ impl StepResponse {
             0,
             |best, (i, v)| if v.abs() > y[best].abs() { i } else { best },
         );
-        let (peak_time, peak) = refine_extremum(y, ip, dt);
+        let (peak_time, peak) = self.extremum(ip, y[ip].signum());
 
         let (rise_time, overshoot_percent) = if nonzero_final {
             let sign = yf.signum();
-            let level = |frac: f64| first_crossing(y, sign, frac * yf.abs(), dt);
+            let level = |frac: f64| {
+                let target = frac * yf;
+                if y[0] * sign >= target * sign {
+                    return Some(0.0);
+                }
+                (0..y.len() - 1)
+                    .find(|&k| y[k + 1] * sign >= target * sign)
+                    .map(|k| self.crossing(k, target))
+            };
             let rise = match (level(0.1), level(0.9)) {
                 (Some(a), Some(b)) => Some(b - a),
                 _ => None,
@@ -429,7 +592,7 @@ impl StepResponse {
                     if v * sign > y[best] * sign { i } else { best }
                 },
             );
-            let (_, top) = refine_extremum(y, im, dt);
+            let (_, top) = self.extremum(im, sign);
             let over = (100.0 * (top * sign - yf.abs()) / yf.abs()).max(0.0);
             (rise, Some(over))
         } else {
@@ -442,20 +605,25 @@ impl StepResponse {
             None => Some(0.0),
             Some(k) if k == y.len() - 1 => None,
             Some(k) => {
-                let (ea, eb) = (err(k), err(k + 1));
-                Some(self.time[k] + dt * (ea - band) / (ea - eb))
+                let edge = if y[k] > yf { yf + band } else { yf - band };
+                Some(self.crossing(k, edge))
             }
         };
 
+        // IAE: the exact integral of y − y(∞) between consecutive sign changes (found exactly).
         let mut iae = 0.0;
-        for w in y.windows(2) {
-            let (a, b) = (w[0] - yf, w[1] - yf);
-            iae += if (a < 0.0) != (b < 0.0) && a != 0.0 && b != 0.0 {
-                (a * a + b * b) / (2.0 * (a.abs() + b.abs())) * dt
-            } else {
-                0.5 * (a.abs() + b.abs()) * dt
-            };
+        let mut segment_start = 0.0;
+        for k in 0..y.len() - 1 {
+            let (a, b) = (y[k] - yf, y[k + 1] - yf);
+            if a != 0.0 && b != 0.0 && (a < 0.0) != (b < 0.0) {
+                let t = self.crossing(k, yf);
+                let at = self.state_at(t)[dim - 1];
+                iae += (at - segment_start).abs();
+                segment_start = at;
+            }
         }
+        let ie = integral(y.len() - 1);
+        iae += (ie - segment_start).abs();
 
         Ok(StepMetrics {
             final_value: yf,
@@ -465,6 +633,7 @@ impl StepResponse {
             overshoot_percent,
             settling_time,
             iae,
+            integral_error: ie,
             horizon: self.horizon(),
         })
     }
@@ -481,21 +650,10 @@ fn refine_extremum(y: &[f64], i: usize, dt: f64) -> (f64, f64) {
         return (i as f64 * dt, b);
     }
     let delta = 0.5 * (a - c) / curvature;
-    if !(delta.abs() <= 1.0) {
+    if delta.is_nan() || delta.abs() > 1.0 {
         return (i as f64 * dt, b);
     }
     ((i as f64 + delta) * dt, b - 0.25 * (a - c) * delta)
-}
-
-/// First time y·sign reaches `level`, by linear interpolation.
-fn first_crossing(y: &[f64], sign: f64, level: f64, dt: f64) -> Option<f64> {
-    if y[0] * sign >= level {
-        return Some(0.0);
-    }
-    y.windows(2).enumerate().find_map(|(k, w)| {
-        let (a, b) = (w[0] * sign, w[1] * sign);
-        (a < level && b >= level).then(|| (k as f64 + (level - a) / (b - a)) * dt)
-    })
 }
 
 #[cfg(test)]
