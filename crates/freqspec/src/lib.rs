@@ -12,7 +12,7 @@ mod poly;
 mod quadrature;
 mod response;
 mod spec;
-mod step;
+pub mod step;
 mod tf;
 
 pub use analysis::{Crossing, Crossings, FrequencyGrid, Margins, Peak};

@@ -31,8 +31,10 @@ fn pade_coefficients(n: usize) -> Vec<f64> {
 }
 
 impl TransferFunction {
-    /// The [n/n] Padé approximant of the delay e^{−s·delay} (see the [module docs](self)),
-    /// coefficients highest power first, the constant terms equal to 1. Order 0, or a zero delay,
+    /// The [n/n] Padé approximant of the delay e^{−s·delay},
+    /// Σₖ (−1)ᵏ cₖ (s·delay)ᵏ / Σₖ cₖ (s·delay)ᵏ with cₖ = (2n − k)! n! / ((2n)! k! (n − k)!)
+    /// (Baker & Graves-Morris, *Padé Approximants*, §1.2; MATLAB's `pade`), all-pass, with
+    /// coefficients highest power first and constant terms equal to 1. Order 0, or a zero delay,
     /// gives the unit transfer function 1/1.
     ///
     /// # Errors
