@@ -9,6 +9,7 @@ use crate::commands::freq::FreqArgs;
 use crate::commands::kinematics::{DynamicsArgs, FkArgs, IkArgs};
 use crate::commands::reproduce::{ConfigArgs, ReproduceArgs};
 use crate::commands::simulate::SimulateArgs;
+use crate::commands::step::StepArgs;
 use crate::commands::tune::TuneArgs;
 use crate::error::CliError;
 
@@ -50,6 +51,9 @@ pub(crate) enum Command {
     Reproduce(ReproduceArgs),
     /// The configuration file: print the default (the paper's values) or check one.
     Config(ConfigArgs),
+    /// Closed-loop step responses of a PID on any rational plant (delay via Padé): rise time,
+    /// overshoot, settling time, IAE, peak, final value, poles.
+    Step(StepArgs),
 }
 
 /// `--config FILE`, shared by every command that has settings.

@@ -16,8 +16,11 @@
 //! the peak (dy/dt = 0) are found by safeguarded Newton iterations on the exact response, and the
 //! IAE is the sum of |∫(y − y(∞))| between consecutive sign changes. (A sign change missed
 //! because y − y(∞) crosses zero twice between two samples would count as cancelling area; the
-//! default grid has at least 4 samples per radian of the fastest pole, which makes that
-//! unlikely.)
+//! default grid resolves every mode with at least 8 samples per radian while it lasts, which
+//! rules that out in practice.) The default grid is piecewise uniform (one matrix exponential per
+//! piece): a pole p sets a step of at most 1/(8|p|) until its mode has decayed by e^{−14}
+//! (t = 14/σ_p), and no step exceeds T/1000; so a loop whose time scales span five decades (the
+//! paper's PID on 1/s², integral time 1074 s, filter 4 ms) costs a few thousand samples.
 //!
 //! **Conventions** (those of MATLAB's `stepinfo`, except the IAE): the final value is the exact DC
 //! gain H(0); the peak is max |y|; the overshoot is 100·(max y·sgn y(∞) − |y(∞)|)/|y(∞)| % (0 when
@@ -26,8 +29,7 @@
 //! integral action); the IAE is ∫₀^T |y − y(∞)| dt over the horizon T, which is the IAE of the
 //! control error e = r − y for a loop with integral action (y(∞) = 1 for the reference step,
 //! 0 for the disturbance). The default horizon is 20/σ with σ the smallest decay rate −Re p of
-//! the poles, doubled (at most three times) until the response has settled; the default number of
-//! intervals is 4·ω₀·T clamped to [4000, 200 000].
+//! the poles, doubled (at most three times) until the response has settled.
 //!
 //! **Stability.** A response is stable when every pole has Re p < −10⁻⁹·|p| (marginal poles count
 //! as unstable). Without an explicit horizon an unstable system gives
@@ -40,8 +42,6 @@ use crate::tf::TransferFunction;
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
-/// Fewest intervals of the default time grid.
-const MIN_SAMPLES: usize = 4000;
 /// Most intervals of the default time grid (and largest accepted number).
 pub const MAX_STEP_SAMPLES: usize = 2_000_000;
 /// Relative tolerance of the stability test Re p < −tol·|p|.
@@ -113,7 +113,6 @@ pub struct StepResponse {
     /// between samples.
     states: Vec<f64>,
     realisation: Realisation,
-    dt: f64,
     final_value: f64,
     poles: Vec<Complex64>,
     stable: bool,
@@ -265,10 +264,9 @@ impl Realisation {
     }
 }
 
-/// Steps x_{k+1} = Φ x_k + Γ from x₀ = 0, storing every state (row k at `k·dim`); `false` on a
-/// non-finite value.
+/// Steps x_{k+1} = Φ x_k + Γ from the state in the first row, storing every state (row k at
+/// `k·dim`); `false` on a non-finite value.
 fn simulate(dim: usize, phi: &[f64], gamma: &[f64], states: &mut [f64]) -> bool {
-    states[..dim].fill(0.0);
     let steps = states.len() / dim;
     for k in 1..steps {
         let (done, rest) = states.split_at_mut(k * dim);
@@ -327,28 +325,32 @@ impl TransferFunction {
         let dim = real.dim();
         let mut doublings = 0;
         loop {
-            let samples = options.samples.unwrap_or_else(|| {
-                let s = (4.0 * omega0 * horizon).ceil();
-                if s.is_finite() {
-                    (s as usize).clamp(MIN_SAMPLES, 200_000)
-                } else {
-                    200_000
+            let segments = match options.samples {
+                Some(n) => vec![(horizon, n)],
+                None => default_grid(&poles, horizon),
+            };
+            let total: usize = segments.iter().map(|&(_, n)| n).sum();
+            let mut time = Vec::with_capacity(total + 1);
+            time.push(0.0);
+            let mut states = vec![0.0; (total + 1) * dim];
+            let (mut start, mut first) = (0.0, 0);
+            for &(end, n) in &segments {
+                let dt = (end - start) / n as f64;
+                let (phi, gamma) = real.discretise(omega0 * dt);
+                let rows = &mut states[first * dim..(first + n + 1) * dim];
+                if !simulate(dim, &phi, &gamma, rows) {
+                    return Err(unstable());
                 }
-            });
-            let dt = horizon / samples as f64;
-            let (phi, gamma) = real.discretise(omega0 * dt);
-            let mut states = vec![0.0; (samples + 1) * dim];
-            if !simulate(dim, &phi, &gamma, &mut states) {
-                return Err(unstable());
+                time.extend((1..=n).map(|k| if k == n { end } else { start + k as f64 * dt }));
+                start = end;
+                first += n;
             }
             let output = states.chunks_exact(dim).map(|z| real.output(z)).collect();
-            let time = (0..=samples).map(|k| k as f64 * dt).collect();
             let response = StepResponse {
                 time,
                 output,
                 states,
                 realisation: real.clone(),
-                dt,
                 final_value,
                 poles: poles.clone(),
                 stable,
@@ -459,7 +461,11 @@ impl StepResponse {
     fn state_at(&self, t: f64) -> Vec<f64> {
         let dim = self.realisation.dim();
         let last = self.time.len() - 1;
-        let k = ((t / self.dt).floor().max(0.0) as usize).min(last);
+        let k = self
+            .time
+            .partition_point(|&x| x <= t)
+            .saturating_sub(1)
+            .min(last);
         let z = &self.states[k * dim..(k + 1) * dim];
         let tau = self.realisation.omega0 * (t - self.time[k]);
         if tau == 0.0 {
@@ -508,7 +514,7 @@ impl StepResponse {
             } else {
                 0.5 * (a + b)
             };
-            if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(self.dt) {
+            if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(b - a) {
                 return next;
             }
             t = next;
@@ -525,7 +531,7 @@ impl StepResponse {
             return (t_i, y_i);
         }
         let (lo, hi) = (self.time[i - 1], self.time[i + 1]);
-        let (t0, _) = refine_extremum(&self.output, i, self.dt);
+        let (t0, _) = refine_extremum(&self.time, &self.output, i);
         let mut t = t0;
         for _ in 0..20 {
             let (_, dy, ddy) = self.realisation.output_derivatives(&self.state_at(t));
@@ -533,7 +539,7 @@ impl StepResponse {
             if !(next.is_finite() && next > lo && next < hi) || ddy * sign >= 0.0 {
                 break;
             }
-            let done = (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(self.dt);
+            let done = (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(hi - lo);
             t = next;
             if done {
                 break;
@@ -639,21 +645,66 @@ impl StepResponse {
     }
 }
 
-/// Time and value of the extremum at sample `i`, refined by the parabola through its neighbours.
-fn refine_extremum(y: &[f64], i: usize, dt: f64) -> (f64, f64) {
+/// Time and value of the extremum at sample `i`, refined by the parabola through its neighbours
+/// (any spacing).
+fn refine_extremum(t: &[f64], y: &[f64], i: usize) -> (f64, f64) {
     if i == 0 || i + 1 >= y.len() {
-        return (i as f64 * dt, y[i]);
+        return (t[i], y[i]);
     }
-    let (a, b, c) = (y[i - 1], y[i], y[i + 1]);
-    let curvature = a - 2.0 * b + c;
-    if curvature == 0.0 {
-        return (i as f64 * dt, b);
+    let (t0, t1, t2) = (t[i - 1], t[i], t[i + 1]);
+    let (y0, y1, y2) = (y[i - 1], y[i], y[i + 1]);
+    // Divided differences: y ≈ y1 + d1 (t − t1) + c (t − t1)(t − t0)... in Newton form.
+    let d01 = (y1 - y0) / (t1 - t0);
+    let d12 = (y2 - y1) / (t2 - t1);
+    let c = (d12 - d01) / (t2 - t0);
+    if c == 0.0 || !c.is_finite() {
+        return (t1, y1);
     }
-    let delta = 0.5 * (a - c) / curvature;
-    if delta.is_nan() || delta.abs() > 1.0 {
-        return (i as f64 * dt, b);
+    // p(t) = y0 + d01 (t − t0) + c (t − t0)(t − t1); p'(t) = 0 at:
+    let tv = 0.5 * (t0 + t1) - d01 / (2.0 * c);
+    if tv.is_nan() || tv <= t0 || tv >= t2 {
+        return (t1, y1);
     }
-    ((i as f64 + delta) * dt, b - 0.25 * (a - c) * delta)
+    (tv, y0 + d01 * (tv - t0) + c * (tv - t0) * (tv - t1))
+}
+
+/// The default time grid: segments (end time, intervals). A pole p's mode is resolved with a step
+/// of at most 1/(8|p|) until it has decayed by e^{−14} (t = 14/σ_p), and no step is longer than
+/// T/1000, so the grid is fine where the fast modes live and coarse where only slow ones remain.
+fn default_grid(poles: &[Complex64], horizon: f64) -> Vec<(f64, usize)> {
+    let expiry = |p: &Complex64| {
+        if p.re < 0.0 {
+            14.0 / -p.re
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut ends: Vec<f64> = poles
+        .iter()
+        .map(expiry)
+        .filter(|&e| e < horizon)
+        .chain(core::iter::once(horizon))
+        .collect();
+    ends.sort_by(f64::total_cmp);
+    ends.dedup();
+    let mut segments = Vec::with_capacity(ends.len());
+    let mut start = 0.0;
+    for end in ends {
+        let dt = poles
+            .iter()
+            .filter(|p| expiry(p) > start && p.norm() > 0.0)
+            .map(|p| 1.0 / (8.0 * p.norm()))
+            .fold(horizon / 1000.0, f64::min);
+        let n = ((end - start) / dt).ceil();
+        let n = if n.is_finite() {
+            (n as usize).clamp(1, MAX_STEP_SAMPLES)
+        } else {
+            1
+        };
+        segments.push((end, n));
+        start = end;
+    }
+    segments
 }
 
 #[cfg(test)]

@@ -4,4 +4,5 @@ pub(crate) mod freq;
 pub(crate) mod kinematics;
 pub(crate) mod reproduce;
 pub(crate) mod simulate;
+pub(crate) mod step;
 pub(crate) mod tune;
