@@ -496,6 +496,7 @@ impl StepResponse {
             return b;
         }
         let rising = fb > fa;
+        let width = b - a;
         let mut t = a + (b - a) * fa / (fa - fb);
         for _ in 0..30 {
             let (y, dy, _) = self.realisation.output_derivatives(&self.state_at(t));
@@ -514,7 +515,7 @@ impl StepResponse {
             } else {
                 0.5 * (a + b)
             };
-            if (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(b - a) {
+            if (next - t).abs() <= 1e-13 * width {
                 return next;
             }
             t = next;
@@ -539,7 +540,7 @@ impl StepResponse {
             if !(next.is_finite() && next > lo && next < hi) || ddy * sign >= 0.0 {
                 break;
             }
-            let done = (next - t).abs() <= 4.0 * f64::EPSILON * t.abs().max(hi - lo);
+            let done = (next - t).abs() <= 1e-13 * (hi - lo);
             t = next;
             if done {
                 break;
@@ -617,11 +618,19 @@ impl StepResponse {
         };
 
         // IAE: the exact integral of y − y(∞) between consecutive sign changes (found exactly).
+        // Sign changes of y − y(∞) within rounding of y(∞) (the settled tail) are not refined:
+        // the area they could cancel is below 1e-12·peak per interval.
+        let noise = 1e-12 * peak_abs.max(yf.abs());
         let mut iae = 0.0;
         let mut segment_start = 0.0;
         for k in 0..y.len() - 1 {
             let (a, b) = (y[k] - yf, y[k + 1] - yf);
-            if a != 0.0 && b != 0.0 && (a < 0.0) != (b < 0.0) {
+            if b == 0.0 {
+                // A sample exactly at y(∞) closes a segment.
+                let at = integral(k + 1);
+                iae += (at - segment_start).abs();
+                segment_start = at;
+            } else if a != 0.0 && (a < 0.0) != (b < 0.0) && a.abs().max(b.abs()) > noise {
                 let t = self.crossing(k, yf);
                 let at = self.state_at(t)[dim - 1];
                 iae += (at - segment_start).abs();
