@@ -111,6 +111,11 @@ fn delay_and_csv() {
             .filter(|r| r[0] < 0.3)
             .all(|r| r[1].abs() < 0.05)
     );
+    // The load column is the disturbance response at the same times: its largest value is the
+    // reported peak (to the grid's resolution).
+    let top = rows.iter().map(|r| r[2]).fold(f64::NEG_INFINITY, f64::max);
+    let peak = v["load_disturbance"]["peak"].as_f64().unwrap();
+    assert!(top <= peak + 1e-12 && top > 0.99 * peak, "{top} vs {peak}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -173,6 +178,7 @@ fn bad_input_exits_two_naming_the_flag() {
         ),
         (&["--plant", "1/1,1", "--horizon", "0"], "--horizon"),
         (&["--plant", "1/1,1", "--horizon", "-1"], "--horizon"),
+        (&["--plant", "1/1,1", "--horizon", "1e300"], "--horizon"),
     ];
     for (flags, flag) in cases {
         let mut args = vec!["step"];
@@ -189,4 +195,32 @@ fn bad_input_exits_two_naming_the_flag() {
     assert!(line.starts_with("error: --ti: "), "{line}");
     let line = assert_bad_input(&["step", "--kp", "1", "--ti", "1", "--td", "0.1", "--tf", "0"]);
     assert!(line.starts_with("error: --tf: "), "{line}");
+}
+
+#[test]
+fn long_horizon_keeps_the_load_response_resolved() {
+    // Regression: with --horizon 1e6 the load response was sampled on the reference's grid
+    // (1000 s steps after the fast modes had expired) and came out as 1e-16 everywhere.
+    // PI Kp = 1, Ti = 1 on 1/(s + 1): load response s/(s + 1)² · 1/s, y = t e^{−t}, peak 1/e at 1 s.
+    let v = json(&[
+        "step",
+        "--plant",
+        "1/1,1",
+        "--kp",
+        "1",
+        "--ti",
+        "1",
+        "--td",
+        "0",
+        "--horizon",
+        "1e6",
+        "--json",
+    ]);
+    let d = &v["load_disturbance"];
+    assert_relative_eq!(
+        d["peak"].as_f64().unwrap(),
+        (-1f64).exp(),
+        max_relative = 1e-10
+    );
+    assert_relative_eq!(d["peak_time_s"].as_f64().unwrap(), 1.0, max_relative = 1e-8);
 }

@@ -291,7 +291,9 @@ impl TransferFunction {
     ///
     /// # Errors
     /// [`FreqSpecError::UnstableLoop`] for an unstable (or marginally stable) system without an
-    /// explicit horizon, or when the response overflows within the horizon.
+    /// explicit horizon, or when its response overflows within the horizon;
+    /// [`FreqSpecError::InvalidParameter`] (`"horizon"`) when a stable system's discretisation
+    /// overflows (a horizon of very many time constants with few samples).
     ///
     /// # Example
     /// ```
@@ -339,7 +341,16 @@ impl TransferFunction {
                 let (phi, gamma) = real.discretise(omega0 * dt);
                 let rows = &mut states[first * dim..(first + n + 1) * dim];
                 if !simulate(dim, &phi, &gamma, rows) {
-                    return Err(unstable());
+                    return Err(if stable {
+                        // A stable system overflows only through an absurdly long step.
+                        FreqSpecError::InvalidParameter {
+                            name: "horizon",
+                            value: horizon,
+                            requirement: "short enough for the exact discretisation to stay finite",
+                        }
+                    } else {
+                        unstable()
+                    });
                 }
                 time.extend((1..=n).map(|k| if k == n { end } else { start + k as f64 * dt }));
                 start = end;
@@ -484,6 +495,21 @@ impl StepResponse {
             .collect()
     }
 
+    /// The exact output y(t) at any time t ≥ 0 (between samples, or past the horizon, by the
+    /// exact discretisation from the sample before t); y(0) for t < 0.
+    ///
+    /// ```
+    /// use freqspec::{StepOptions, TransferFunction};
+    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?;
+    /// let r = g.step_response(&StepOptions::new())?;
+    /// assert!((r.output_at(0.123_456) - (1.0 - (-0.123_456f64).exp())).abs() < 1e-14);
+    /// # Ok::<(), freqspec::FreqSpecError>(())
+    /// ```
+    #[must_use]
+    pub fn output_at(&self, t: f64) -> f64 {
+        self.realisation.output(&self.state_at(t.max(0.0)))
+    }
+
     /// The time in [t_k, t_{k+1}] where y = `level` (y − level changes sign there), by Newton's
     /// method on the exact response, safeguarded by bisection.
     fn crossing(&self, k: usize, level: f64) -> f64 {
@@ -599,7 +625,11 @@ impl StepResponse {
                     if v * sign > y[best] * sign { i } else { best }
                 },
             );
-            let (_, top) = self.extremum(im, sign);
+            let top = if im == ip && (y[ip] > 0.0) == (sign > 0.0) {
+                peak
+            } else {
+                self.extremum(im, sign).1
+            };
             let over = (100.0 * (top * sign - yf.abs()) / yf.abs()).max(0.0);
             (rise, Some(over))
         } else {

@@ -92,14 +92,21 @@ pub(crate) fn run(args: &StepArgs) -> Output {
     if let Some(h) = args.horizon {
         options = options.horizon(h).map_err(flag("--horizon"))?;
     }
-    let reference = reference_step(&controller, &delayed, &options).map_err(CliError::failed)?;
-    // The same time grid for both responses.
-    let same_grid = StepOptions::new()
+    // A stable loop whose discretisation overflows: the horizon is to blame (bad input).
+    let failed = |e: FreqSpecError| match e {
+        FreqSpecError::InvalidParameter {
+            name: "horizon", ..
+        } => flag("--horizon")(e),
+        _ => CliError::failed(e),
+    };
+    let reference = reference_step(&controller, &delayed, &options).map_err(failed)?;
+    // The same horizon for both responses (each on its own grid; the CSV evaluates the
+    // disturbance response exactly at the reference's sample times).
+    let same_horizon = StepOptions::new()
         .horizon(reference.horizon())
-        .and_then(|o| o.samples(reference.time().len() - 1))
         .map_err(CliError::failed)?;
     let disturbance =
-        load_disturbance_step(&controller, &delayed, &same_grid).map_err(CliError::failed)?;
+        load_disturbance_step(&controller, &delayed, &same_horizon).map_err(failed)?;
     let (mr, md) = (
         reference.metrics().map_err(CliError::failed)?,
         disturbance.metrics().map_err(CliError::failed)?,
@@ -125,6 +132,7 @@ pub(crate) fn run(args: &StepArgs) -> Output {
             "closed_loop_poles": poles,
             "horizon_s": reference.horizon(),
             "samples": reference.time().len() - 1,
+            "load_disturbance_samples": disturbance.time().len() - 1,
             "reference": metrics_json(&mr),
             "load_disturbance": metrics_json(&md),
         });
@@ -156,13 +164,8 @@ fn write_csv(
     disturbance: &StepResponse,
 ) -> Result<(), CliError> {
     let mut csv = String::from("t_s,y_reference,y_load_disturbance\n");
-    for ((t, yr), yd) in reference
-        .time()
-        .iter()
-        .zip(reference.output())
-        .zip(disturbance.output())
-    {
-        let _ = writeln!(csv, "{t},{yr},{yd}");
+    for (t, yr) in reference.time().iter().zip(reference.output()) {
+        let _ = writeln!(csv, "{t},{yr},{}", disturbance.output_at(*t));
     }
     std::fs::write(path, csv).map_err(CliError::io(path))
 }
