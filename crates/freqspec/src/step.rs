@@ -649,7 +649,7 @@ impl StepResponse {
 
         // IAE: the exact integral of y − y(∞) between consecutive sign changes (found exactly).
         // Sign changes of y − y(∞) within rounding of y(∞) (the settled tail) are not refined:
-        // the area they could cancel is below 1e-12·peak per interval.
+        // the area they could cancel is below 1e-12·peak·Δt per interval.
         let noise = 1e-12 * peak_abs.max(yf.abs());
         let mut iae = 0.0;
         let mut segment_start = 0.0;
