@@ -9,6 +9,7 @@ use crate::commands::freq::FreqArgs;
 use crate::commands::kinematics::{DynamicsArgs, FkArgs, IkArgs};
 use crate::commands::reproduce::{ConfigArgs, ReproduceArgs};
 use crate::commands::simulate::SimulateArgs;
+use crate::commands::step::StepArgs;
 use crate::commands::tune::TuneArgs;
 use crate::error::CliError;
 
@@ -53,6 +54,9 @@ pub(crate) enum Command {
     /// Pareto front of (J of eq. 24, RMS tracking error) under specs (a)-(e) by NSGA-II
     /// (beyond the paper): JSON, pareto.csv and pareto.svg.
     Pareto(crate::commands::pareto::ParetoArgs),
+    /// Closed-loop step responses of a PID on any rational plant (delay via Padé): rise time,
+    /// overshoot, settling time, IAE, peak, final value, poles.
+    Step(StepArgs),
 }
 
 /// `--config FILE`, shared by every command that has settings.

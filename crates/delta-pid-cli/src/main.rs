@@ -38,6 +38,7 @@ fn main() -> ExitCode {
         Command::Reproduce(a) => commands::reproduce::run(&a),
         Command::Config(a) => commands::reproduce::config(&a),
         Command::Pareto(a) => commands::pareto::run(&a),
+        Command::Step(a) => commands::step::run(&a),
     };
     match result.and_then(|out| print_stdout(&out)) {
         Ok(()) => ExitCode::SUCCESS,

@@ -8,6 +8,8 @@ mod error;
 mod fopid;
 mod margins;
 pub mod nyquist;
+mod lti;
+mod pade;
 mod pid;
 mod pid_loop;
 mod poly;
@@ -15,6 +17,7 @@ mod quadrature;
 mod response;
 mod sampled;
 mod spec;
+pub mod step;
 mod tf;
 
 pub use adrc::AdrcReferencePath;
@@ -34,6 +37,8 @@ pub use num_complex::Complex64;
 pub use nyquist::{
     NyquistChecked, NyquistReport, OpenLoopPoles, nyquist, nyquist_stability, routh_hurwitz,
 };
+pub use lti::{feedback, polynomial_roots};
+pub use pade::MAX_PADE_ORDER;
 pub use pid_loop::PidLoop;
 pub use response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, PHASE_ANCHOR_OMEGA, Series,
@@ -42,5 +47,8 @@ pub use response::{
 pub use sampled::{MAX_ZOH_ORDER, Tustin, ZohPlant, nyquist_grid};
 pub use spec::{
     Constraint, ConstraintKind, Constraints, LoopSpec, LoopSpecBuilder, MAX_CONSTRAINTS, SpecReport,
+};
+pub use step::{
+    MAX_STEP_SAMPLES, StepMetrics, StepOptions, StepResponse, load_disturbance_step, reference_step,
 };
 pub use tf::TransferFunction;

@@ -6,4 +6,5 @@ pub(crate) mod kinematics;
 pub(crate) mod pareto;
 pub(crate) mod reproduce;
 pub(crate) mod simulate;
+pub(crate) mod step;
 pub(crate) mod tune;
