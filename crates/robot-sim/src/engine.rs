@@ -1,11 +1,12 @@
 //! The closed-loop engine: sampled control of a continuous plant, RK4-integrated, with the
 //! torque held by a zero-order hold between controller ticks.
 
-use ctc_control::{JointMeasurement, JointReference};
+use ctc_control::JointReference;
 use delta_dynamics::{DynamicsError, DynamicsTerms};
 use nalgebra::SVector;
 
 use crate::SimError;
+use crate::backlash::{BacklashDrive, Drive, Rigid};
 use crate::inputs::{MeasurementNoise, NoDisturbance, NoNoise, TorqueDisturbance};
 use crate::law::ControlLaw;
 use crate::output::{MetricsAccumulator, SeriesRow, SimulationResult, TimeSeries};
@@ -83,6 +84,7 @@ pub struct Simulation<'r, P, Nz, Dz, const N: usize, const D: usize> {
     max_angle: f64,
     max_rate: f64,
     limits: Option<(SVector<f64, N>, SVector<f64, N>)>,
+    backlash: Option<BacklashDrive<N>>,
 }
 
 impl<'r, P: Plant<N, D>, const N: usize, const D: usize>
@@ -103,6 +105,7 @@ impl<'r, P: Plant<N, D>, const N: usize, const D: usize>
             max_angle: DIVERGENCE_ANGLE,
             max_rate: DIVERGENCE_RATE,
             limits: None,
+            backlash: None,
         }
     }
 }
@@ -130,6 +133,7 @@ where
             max_angle: self.max_angle,
             max_rate: self.max_rate,
             limits: self.limits,
+            backlash: self.backlash,
         }
     }
 
@@ -149,6 +153,7 @@ where
             max_angle: self.max_angle,
             max_rate: self.max_rate,
             limits: self.limits,
+            backlash: self.backlash,
         }
     }
 
@@ -213,6 +218,15 @@ where
         Ok(self)
     }
 
+    /// A geared drive with backlash on every joint (a two-inertia joint, the controller measuring
+    /// the motor side; see [`BacklashDrive`]), or none (the rigid plant, the default). The plant
+    /// is then the link side only. Off, the run is the rigid run bit for bit.
+    #[must_use]
+    pub fn with_backlash(mut self, backlash: Option<BacklashDrive<N>>) -> Self {
+        self.backlash = backlash;
+        self
+    }
+
     /// The reference.
     #[must_use]
     pub fn reference(&self) -> &'r ReferenceTrack<N, D> {
@@ -230,11 +244,24 @@ where
         &mut self,
         law: &mut C,
     ) -> Result<SimulationResult<N, D>, SimError> {
+        match self.backlash {
+            None => self.run_with_drive(&Rigid, law),
+            Some(drive) => self.run_with_drive(&drive, law),
+        }
+    }
+
+    /// The loop of [`Simulation::run`] with the drive `drive` between the torque and the link.
+    fn run_with_drive<Dr: Drive<N>, C: ControlLaw<N>>(
+        &mut self,
+        drive: &Dr,
+        law: &mut C,
+    ) -> Result<SimulationResult<N, D>, SimError> {
         let points = self.reference.points();
         let start = points[0]; // a reference is never empty (checked when built)
         let h = 1.0 / (self.reference.rate() * f64::from(self.substeps));
         let mut theta = start.theta;
         let mut dtheta = SVector::zeros();
+        let mut motor = drive.start(&theta);
         self.check_limits(start.time, &theta)?;
         law.reset();
 
@@ -251,10 +278,7 @@ where
             let joint_error = r.theta - theta;
             metrics.push(&(r.position - here.position), &joint_error);
 
-            let measured = JointMeasurement {
-                position: theta + self.noise.sample(t),
-                velocity: dtheta,
-            };
+            let measured = drive.measure(&motor, &theta, &dtheta, &self.noise.sample(t));
             let desired = JointReference {
                 position: r.theta,
                 velocity: r.theta_dot,
@@ -284,38 +308,26 @@ where
             for j in 0..self.substeps {
                 let ts = t + f64::from(j) * h;
                 let first = (j == 0).then_some(&here.terms);
-                self.rk4_step(&tau, ts, h, (&mut theta, &mut dtheta), first)?;
+                drive.rk4_step(
+                    &self.plant,
+                    &self.disturbance,
+                    &tau,
+                    ts,
+                    h,
+                    (&mut theta, &mut dtheta),
+                    &mut motor,
+                    first,
+                )?;
             }
-            self.check_state(points[k + 1].time, &theta, &dtheta)?;
-            self.check_limits(points[k + 1].time, &theta)?;
+            let next = points[k + 1].time;
+            self.check_state(next, &theta, &dtheta)?;
+            drive.check(next, &motor, self.max_angle, self.max_rate)?;
+            self.check_limits(next, &theta)?;
         }
         Ok(SimulationResult {
             metrics: metrics.finish(),
             series,
         })
-    }
-
-    /// One classic RK4 step of `M(q)q̈ + C(q, q̇)q̇ + N(q) = τ + τd(t)` with the commanded torque
-    /// `tau` held over the step and the disturbance evaluated at the stage times. `first`, if
-    /// given, are the plant's terms at the step's initial state (shared with the metrics).
-    #[inline]
-    fn rk4_step(
-        &self,
-        tau: &SVector<f64, N>,
-        t: f64,
-        h: f64,
-        (theta, dtheta): (&mut SVector<f64, N>, &mut SVector<f64, N>),
-        first: Option<&DynamicsTerms<N>>,
-    ) -> Result<(), SimError> {
-        rk4_step(
-            &self.plant,
-            &self.disturbance,
-            tau,
-            t,
-            h,
-            (theta, dtheta),
-            first,
-        )
     }
 
     /// `Err(Diverged)` if a coordinate or rate is non-finite or beyond its bound.
@@ -363,7 +375,7 @@ impl<P, Nz, Dz, const N: usize, const D: usize> Simulation<'_, P, Nz, Dz, N, D> 
 }
 
 /// Attaches the time and the state to a failure of the plant model.
-fn plant_error<const N: usize>(
+pub(crate) fn plant_error<const N: usize>(
     time: f64,
     theta: &SVector<f64, N>,
     source: DynamicsError,
@@ -382,9 +394,11 @@ fn plant_error<const N: usize>(
     }
 }
 
-/// The RK4 step of [`Simulation::rk4_step`], on its own for the unit tests.
+/// One classic RK4 step of `M(q)q̈ + C(q, q̇)q̇ + N(q) = τ + τd(t)` with the commanded torque
+/// `tau` held over the step and the disturbance evaluated at the stage times. `first`, if given,
+/// are the plant's terms at the step's initial state (shared with the metrics).
 #[inline]
-fn rk4_step<P, Dz, const N: usize, const D: usize>(
+pub(crate) fn rk4_step<P, Dz, const N: usize, const D: usize>(
     plant: &P,
     disturbance: &Dz,
     tau: &SVector<f64, N>,

@@ -1,5 +1,6 @@
 #![doc = include_str!("../README.md")]
 
+mod backlash;
 mod effects;
 mod engine;
 mod error;
@@ -10,6 +11,7 @@ mod plant;
 mod reference;
 mod timing;
 
+pub use backlash::{BacklashDrive, GearBacklash};
 pub use ctc_control;
 pub use delta_dynamics;
 pub use effects::{

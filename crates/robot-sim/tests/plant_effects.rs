@@ -7,6 +7,8 @@
 //! * the computation delay shifts the applied torque by exactly one period;
 //! * the rate limit bounds the torque change per period, and the computed-torque law's anti-windup
 //!   still keeps its integrator from winding up while the torque saturates;
+//! * with gear backlash the law measures the motor: at rest under gravity the link hangs the
+//!   half play plus the gear's deflection below the measured motor angle;
 //! * a joint leaving its limits stops the run with the time, the joint, its angle and the limit.
 
 use robot_sim::ctc_control::{
@@ -16,9 +18,9 @@ use robot_sim::ctc_control::{
 use robot_sim::delta_dynamics::{DynamicsError, DynamicsModel, DynamicsTerms};
 use robot_sim::nalgebra::{Matrix2, SMatrix, SVector, Vector1, Vector2};
 use robot_sim::{
-    ControlLaw, DigitalLaw, EncoderQuantisation, FrictionPlant, JointFriction, LoopEffects,
-    ModelPlant, NoTaskSpace, ReferencePoint, ReferenceTrack, SimError, Simulation,
-    StribeckFriction, TorqueRateLimit, UniformNoise,
+    BacklashDrive, ControlLaw, DigitalLaw, EncoderQuantisation, FrictionPlant, GearBacklash,
+    JointFriction, LoopEffects, ModelPlant, NoTaskSpace, ReferencePoint, ReferenceTrack, SimError,
+    Simulation, StribeckFriction, TorqueRateLimit, UniformNoise,
 };
 
 const RATE: f64 = 1000.0;
@@ -174,6 +176,7 @@ fn every_effect_off_is_the_plain_run_bit_for_bit() {
             let mut law = DigitalLaw::new(&mut law, LoopEffects::default(), T).unwrap();
             Simulation::new(plant, &reference)
                 .with_noise(noise)
+                .with_backlash(None)
                 .with_series(true)
                 .run(&mut law)
                 .unwrap()
@@ -422,4 +425,41 @@ fn leaving_a_joint_limit_stops_the_run() {
         outside.run(&mut law),
         Err(SimError::JointLimit { time, joint: 1, .. }) if time == 0.0
     ));
+}
+
+#[test]
+fn with_backlash_the_law_measures_the_motor_and_the_link_hangs_behind() {
+    let q0 = 0.4;
+    let reference = constant(Vector1::new(q0), 3.0);
+    let gear = GearBacklash::new(0.4_f64.to_radians(), 700.0, 0.07).unwrap();
+    // A motor inertia of the pendulum's order (0.25 kg·m²): the PD's rate gain, made for the
+    // pendulum, keeps the free motor stable inside the gap at 1 kHz.
+    let drive = BacklashDrive::uniform(gear, 0.05).unwrap();
+    let mut law = MeasuringPd::default();
+    let run = Simulation::new(ModelPlant::new(PENDULUM, NoTaskSpace), &reference)
+        .with_substeps(4)
+        .unwrap()
+        .with_backlash(Some(drive))
+        .with_series(true)
+        .run(&mut law)
+        .unwrap();
+    let rows = run.series.unwrap();
+    let last = rows.rows()[rows.len() - 1];
+    let measured = law.measured[law.measured.len() - 1];
+    // The motor settles at the reference (gravity fed forward at qd, which the PD then holds)...
+    assert!((measured - q0).abs() < 2e-3, "motor at {measured}");
+    // ... and the link hangs below it by the half play and the spring's deflection under the
+    // gravity torque mgl·sin q.
+    let expected =
+        gear.half_width() + PENDULUM.m * PENDULUM.g * PENDULUM.l * last.theta[0].sin() / 700.0;
+    let hang = measured - last.theta[0];
+    assert!((hang - expected).abs() < 1e-4, "hang {hang} vs {expected}");
+    // The rigid plant under the same law has no such offset.
+    let mut rigid = MeasuringPd::default();
+    let plain = Simulation::new(ModelPlant::new(PENDULUM, NoTaskSpace), &reference)
+        .with_series(true)
+        .run(&mut rigid)
+        .unwrap();
+    let r = plain.series.unwrap();
+    assert!(r.rows()[r.len() - 1].joint_error[0].abs() < 1e-4);
 }
