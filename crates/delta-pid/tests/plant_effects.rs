@@ -1,6 +1,7 @@
 //! The plant effects in the Delta scenarios: every effect explicitly off is the bare engine run
 //! bit for bit (Table VI inputs included); the effects change the tracking without breaking it;
-//! a geometry with joint limits stops a run that leaves them.
+//! a geometry with joint limits stops a run that leaves them; backlash and plant geometry errors
+//! act as they should.
 
 use delta_pid::Error;
 use delta_pid::control::{ComputedTorque, DiscretePid, JointPids};
@@ -8,8 +9,8 @@ use delta_pid::controllers::ROBUST_PID_EQ32;
 use delta_pid::dynamics::DeltaDynamics;
 use delta_pid::kinematics::{DeltaGeometry, JointLimits};
 use delta_pid::simulation::{
-    Controller, DEFAULT_NOISE_SEED, DeltaPlant, EncoderQuantisation, JointFriction, Scenario,
-    SimError, Simulation, SimulationResult, StribeckFriction, TorqueRateLimit,
+    Controller, DEFAULT_NOISE_SEED, DeltaPlant, EncoderQuantisation, GearedJoint, JointFriction,
+    Scenario, SimError, Simulation, SimulationResult, StribeckFriction, TorqueRateLimit,
     table_vi_disturbance, table_vi_noise,
 };
 
@@ -51,8 +52,11 @@ fn every_effect_off_is_the_bare_engine_bit_for_bit() {
         .with_friction(None)
         .with_encoder(None)
         .with_torque_rate_limit(None)
-        .with_computation_delay(false);
+        .with_computation_delay(false)
+        .with_backlash(None)
+        .with_plant_geometry(None);
     assert!(off.loop_effects().is_none() && off.friction().is_none());
+    assert!(off.backlash().is_none() && off.plant_geometry().is_none());
     let pid = DiscretePid::new(ROBUST_PID_EQ32, 1e-3).unwrap();
     let mut ctc = ComputedTorque::new(DeltaDynamics::paper(), JointPids::uniform(pid));
     // The engine as it ran before the effects existed: bare plant, bare law, Table VI inputs.
@@ -65,6 +69,14 @@ fn every_effect_off_is_the_bare_engine_bit_for_bit() {
     let default = scenario.run(&Controller::RobustPid).unwrap();
     assert_eq!(bits(&off.run(&Controller::RobustPid).unwrap()), bits(&bare));
     assert_eq!(bits(&default), bits(&bare));
+    // A plant geometry equal to the nominal one is the nominal plant, bit for bit.
+    let same = scenario
+        .clone()
+        .with_plant_geometry(Some(DeltaGeometry::paper()));
+    assert_eq!(
+        bits(&same.run(&Controller::RobustPid).unwrap()),
+        bits(&bare)
+    );
 }
 
 #[test]
@@ -146,4 +158,71 @@ fn leaving_the_geometrys_joint_limits_stops_the_run() {
         free.metrics,
         scenario.run(&Controller::RobustPid).unwrap().metrics
     );
+}
+
+#[test]
+fn plant_geometry_errors_move_the_platform_off_the_reference() {
+    // The plant's lower arms 1 mm longer than the controller's and the reference's: the joint
+    // loop still tracks the nominal angles, so the joint errors barely change while the platform
+    // lands elsewhere.
+    let nominal = Scenario::nominal()
+        .run(&Controller::RobustPid)
+        .unwrap()
+        .metrics;
+    let longer = DeltaGeometry::new(0.155, 0.045, 0.3, 0.651).unwrap();
+    let off = Scenario::nominal()
+        .with_plant_geometry(Some(longer))
+        .run(&Controller::RobustPid)
+        .unwrap()
+        .metrics;
+    assert!(
+        off.rms_position_mm[2] > nominal.rms_position_mm[2] + 0.5,
+        "{off:?}"
+    );
+    for i in 0..3 {
+        let ratio = off.rms_joint_deg[i] / nominal.rms_joint_deg[i];
+        assert!((0.8..1.25).contains(&ratio), "{ratio}");
+    }
+}
+
+#[test]
+fn backlash_with_friction_and_encoder_tracks_worse_but_tracks() {
+    let ideal = Scenario::nominal()
+        .run(&Controller::RobustPid)
+        .unwrap()
+        .metrics;
+    let geared = Scenario::nominal()
+        .with_backlash(Some(GearedJoint::ASSUMED))
+        .with_friction(Some(JointFriction::uniform(
+            StribeckFriction::ASSUMED_SERVO,
+        )))
+        .with_encoder(Some(EncoderQuantisation::new(1 << 16).unwrap()))
+        .run(&Controller::RobustPid)
+        .unwrap()
+        .metrics;
+    for i in 0..3 {
+        // The link hangs behind the measured motor by the half play (0.1°) and more.
+        assert!(
+            geared.rms_joint_deg[i] > ideal.rms_joint_deg[i] + 0.1,
+            "{geared:?}"
+        );
+        assert!(geared.rms_position_mm[i] < 5.0, "{geared:?}");
+    }
+}
+
+#[test]
+fn a_geared_joint_without_motor_inertia_is_refused() {
+    let bad = GearedJoint {
+        motor_inertia: 0.0,
+        ..GearedJoint::ASSUMED
+    };
+    match Scenario::nominal()
+        .with_backlash(Some(bad))
+        .run(&Controller::RobustPid)
+    {
+        Err(Error::Simulation(SimError::InvalidParameter { name, .. })) => {
+            assert_eq!(name, "motor_inertia");
+        }
+        other => panic!("{other:?}"),
+    }
 }

@@ -58,15 +58,16 @@ impl GearBacklash {
     /// An assumption, not a measurement (the paper names "backlash of reduction gears" as the
     /// cause of its experimental errors but gives no gear data): total play `2α = 0.2°`
     /// (12 arcmin, the order of a standard-grade small planetary gearhead), contact stiffness
-    /// `k = 700 N·m/rad`, damping `c = 0.07 N·m·s/rad` (about 10 % of critical for the paper's
-    /// motor inertia `Im = 1.8e-4 kg·m²`: `2·0.1·√(k·Im) ≈ 0.071`). With `Im` on the motor side and
-    /// the paper's upper-arm inertia on the link side the contact resonance is
-    /// `√(k(1/Jm + 1/JL)) ≈ 2.0e3 rad/s`: use at least 2 RK4 substeps per 1 ms period (0.5 ms,
-    /// `ωh ≈ 1`, inside RK4's stability interval `|ωh| < 2.8`).
+    /// `k = 700 N·m/rad`, damping `c = 0.5 N·m·s/rad` (about 10 % of critical, `2·0.1·√(k·Jm)`,
+    /// for a motor-side inertia `Jm = 0.01 kg·m²` referred to the joint). With the Delta robot's
+    /// upper-arm inertia `JL ≈ 0.03 kg·m²` on the link side the contact resonance is
+    /// `√(k(1/Jm + 1/JL)) ≈ 300 rad/s`: `ωh ≈ 0.3` for the 1 ms RK4 step, well inside RK4's
+    /// stability interval (`|ωh| < 2.8`). A stiffer gear or a smaller motor inertia raises the
+    /// resonance: shorten the step with substeps.
     pub const ASSUMED_GEARHEAD: Self = Self {
         half_width: 0.1 * core::f64::consts::PI / 180.0,
         stiffness: 700.0,
-        damping: 0.07,
+        damping: 0.5,
     };
 
     /// Total play `width = 2α ≥ 0` (rad; 0 is an elastic gear without play), stiffness `k > 0`

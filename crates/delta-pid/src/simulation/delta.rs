@@ -94,6 +94,8 @@ pub(crate) type SharedState = Cell<Option<KinematicState>>;
 pub(crate) struct SharingPlant<'c> {
     pub(crate) plant: DeltaPlant,
     pub(crate) shared: &'c SharedState,
+    /// Whether to hand the state on (the model's geometry is the plant's).
+    pub(crate) share: bool,
 }
 
 impl Plant<3, 3> for SharingPlant<'_> {
@@ -104,7 +106,9 @@ impl Plant<3, 3> for SharingPlant<'_> {
         dtheta: &Vector3<f64>,
     ) -> Result<PlantEvaluation<3, 3>, DynamicsError> {
         let (evaluation, state) = self.plant.evaluate_with_state(theta, dtheta)?;
-        self.shared.set(Some(state));
+        if self.share {
+            self.shared.set(Some(state));
+        }
         Ok(evaluation)
     }
 
@@ -163,6 +167,7 @@ mod tests {
         let plant = SharingPlant {
             plant: DeltaPlant(DeltaDynamics::new(DeltaGeometry::paper(), heavy)),
             shared: &shared,
+            share: true,
         };
         let model = DeltaDynamics::paper();
         let cached = SharedKinematics {

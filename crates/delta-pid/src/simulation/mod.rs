@@ -40,7 +40,9 @@
 //! * **Plant effects** (not in the paper; all off by default, and off they change no bit):
 //!   joint friction ([`Scenario::with_friction`]), encoder quantisation
 //!   ([`Scenario::with_encoder`]), a torque rate limit ([`Scenario::with_torque_rate_limit`]), one
-//!   period of computation delay ([`Scenario::with_computation_delay`]); a geometry with joint
+//!   period of computation delay ([`Scenario::with_computation_delay`]), gear backlash with the
+//!   motor side measured ([`Scenario::with_backlash`], [`GearedJoint`]), a plant geometry with
+//!   manufacturing errors ([`Scenario::with_plant_geometry`]); a geometry with joint
 //!   limits stops the run when a joint leaves them. Models and equations: `robot-sim`'s README.
 //!
 //! A diverging run, or one that reaches a state without forward kinematics, is an
@@ -84,13 +86,13 @@ pub use inputs::{
 };
 pub use reference::sample_reference;
 pub use robot_sim::{
-    ControlLaw, DIVERGENCE_ANGLE, DIVERGENCE_RATE, DigitalLaw, EncoderQuantisation, FnDisturbance,
-    FnNoise, FrictionPlant, JointFriction, LoopEffects, MeasurementNoise, ModelPlant,
-    NoDisturbance, NoNoise, Plant, SimError, Simulation, StribeckFriction, TaskMap, Timing,
-    TorqueDisturbance, TorqueRateLimit,
+    BacklashDrive, ControlLaw, DIVERGENCE_ANGLE, DIVERGENCE_RATE, DigitalLaw, EncoderQuantisation,
+    FnDisturbance, FnNoise, FrictionPlant, GearBacklash, JointFriction, LoopEffects,
+    MeasurementNoise, ModelPlant, NoDisturbance, NoNoise, Plant, SimError, Simulation,
+    StribeckFriction, TaskMap, Timing, TorqueDisturbance, TorqueRateLimit,
 };
 pub use scenario::{
-    PublishedRms, Scenario, ScenarioKind, TABLE_IV_ANGEL_VIOLA, TABLE_IV_ROBUST_PID,
+    GearedJoint, PublishedRms, Scenario, ScenarioKind, TABLE_IV_ANGEL_VIOLA, TABLE_IV_ROBUST_PID,
     TABLE_VI_ANGEL_VIOLA, TABLE_VI_ROBUST_PID, published_rms,
 };
 

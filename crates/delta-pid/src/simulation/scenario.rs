@@ -5,8 +5,8 @@ use ctc_control::{ComputedTorque, DiscretePid, FeedForward, JointLaw, JointPids}
 use delta_dynamics::{DeltaDynamics, DeltaParameters};
 use delta_kinematics::DeltaGeometry;
 use robot_sim::{
-    ControlLaw, DigitalLaw, EncoderQuantisation, FrictionPlant, JointFriction, LoopEffects, Plant,
-    Simulation, TorqueRateLimit, check_noise_amplitude,
+    BacklashDrive, ControlLaw, DigitalLaw, EncoderQuantisation, FrictionPlant, GearBacklash,
+    JointFriction, LoopEffects, Plant, Simulation, TorqueRateLimit, check_noise_amplitude,
 };
 use traj_plan::joint::JointTrajectory;
 use traj_plan::{CartesianPath, ModifiedTrapezoid, TABLE_III, Waypoint};
@@ -17,6 +17,41 @@ use super::inputs::{DEFAULT_NOISE_SEED, TABLE_VI_NOISE_AMPLITUDE, table_vi_distu
 use super::reference::sample_reference;
 use super::{ReferenceTrack, SimulationResult, SinusoidalDisturbance, Timing, UniformNoise};
 use crate::Error;
+
+/// The geared joint of a plant with backlash ([`Scenario::with_backlash`]): the gear and the
+/// motor-side inertia `Jm` referred to the joint (kg·m²).
+///
+/// [`GearedJoint::ASSUMED`] is an assumption, not a measurement: the paper's Table I gives the
+/// motor shaft's inertia `Im = 1.8e-4 kg·m²` and adds it to each joint unscaled; behind a reduction
+/// gear of ratio `n` the motor reflects `n²·Im` (a ratio of 7.5 gives 0.01 kg·m²). With
+/// `Jm = 1.8e-4` the eq. 32 loop destabilises the free motor inside the gap at 1 kHz (measured:
+/// the motor rate passes 1000 rad/s after 4 ms, whatever the RK4 step), so the assumed
+/// `Jm = 0.01 kg·m²` with [`GearBacklash::ASSUMED_GEARHEAD`] (play 0.2°, 700 N·m/rad,
+/// 0.5 N·m·s/rad).
+///
+/// ```
+/// use delta_pid::simulation::{Controller, GearedJoint, Scenario};
+/// let rigid = Scenario::nominal().run(&Controller::RobustPid)?.metrics;
+/// let geared = Scenario::nominal().with_backlash(Some(GearedJoint::ASSUMED)).run(&Controller::RobustPid)?.metrics;
+/// // The play and the gear's compliance add to the tracking error.
+/// assert!((0..3).all(|i| geared.rms_joint_deg[i] > rigid.rms_joint_deg[i]));
+/// # Ok::<(), delta_pid::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearedJoint {
+    /// Play, stiffness and damping of the gear.
+    pub gear: GearBacklash,
+    /// Motor-side inertia referred to the joint (kg·m², > 0).
+    pub motor_inertia: f64,
+}
+
+impl GearedJoint {
+    /// [`GearBacklash::ASSUMED_GEARHEAD`] and `Jm = 0.01 kg·m²` (see the type's docs).
+    pub const ASSUMED: Self = Self {
+        gear: GearBacklash::ASSUMED_GEARHEAD,
+        motor_inertia: 0.01,
+    };
+}
 
 /// Which of the paper's set-ups a [`Scenario`] started from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -84,6 +119,8 @@ pub struct Scenario {
     record: bool,
     friction: Option<JointFriction<3>>,
     effects: LoopEffects<3>,
+    backlash: Option<GearedJoint>,
+    plant_geometry: Option<DeltaGeometry>,
 }
 
 impl Scenario {
@@ -108,6 +145,8 @@ impl Scenario {
             record: false,
             friction: None,
             effects: LoopEffects::default(),
+            backlash: None,
+            plant_geometry: None,
         }
     }
 
@@ -262,6 +301,38 @@ impl Scenario {
         self
     }
 
+    /// Gear backlash on every joint (a two-inertia joint: motor and link coupled through a gear
+    /// with play, stiffness and damping, [`GearedJoint`]; the controller measures the motor
+    /// side), or none (the rigid joint, the default). The motor side gets the geared joint's
+    /// motor inertia, which replaces the plant's `Im`; the link side is the rest of the arm.
+    #[must_use]
+    pub fn with_backlash(mut self, backlash: Option<GearedJoint>) -> Self {
+        self.backlash = backlash;
+        self
+    }
+
+    /// The plant's own geometry (manufacturing errors: link lengths and radii that differ from
+    /// the nominal ones), or none (the plant has the scenario's geometry, the default). The
+    /// controller model and the reference keep the scenario's geometry; the platform position of
+    /// the metrics is the plant's forward kinematics.
+    #[must_use]
+    pub fn with_plant_geometry(mut self, geometry: Option<DeltaGeometry>) -> Self {
+        self.plant_geometry = geometry;
+        self
+    }
+
+    /// The gear backlash.
+    #[must_use]
+    pub fn backlash(&self) -> Option<&GearedJoint> {
+        self.backlash.as_ref()
+    }
+
+    /// The plant's own geometry, if it differs from the scenario's.
+    #[must_use]
+    pub fn plant_geometry(&self) -> Option<&DeltaGeometry> {
+        self.plant_geometry.as_ref()
+    }
+
     /// The plant's joint friction.
     #[must_use]
     pub fn friction(&self) -> Option<&JointFriction<3>> {
@@ -385,8 +456,10 @@ impl Scenario {
         };
         let mut ctc = ComputedTorque::new(model, law).with_feed_forward(self.feed_forward);
         let plant = SharingPlant {
-            plant: DeltaPlant(DeltaDynamics::new(geometry, self.plant)),
+            plant: self.delta_plant()?,
             shared: &shared,
+            // The model may reuse the plant's kinematics only when both have the same geometry.
+            share: self.plant_geometry.is_none_or(|g| g == geometry),
         };
         self.simulate(plant, &mut ctc)
     }
@@ -398,8 +471,21 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run_with`].
     pub fn run_control<C: ControlLaw<3>>(&self, law: &mut C) -> Result<SimulationResult, Error> {
-        let geometry = *self.trajectory.geometry();
-        self.simulate(DeltaPlant(DeltaDynamics::new(geometry, self.plant)), law)
+        self.simulate(self.delta_plant()?, law)
+    }
+
+    /// The plant's rigid body: its geometry and masses, without the motor inertia when a gear
+    /// with backlash carries it.
+    fn delta_plant(&self) -> Result<DeltaPlant, Error> {
+        let geometry = self
+            .plant_geometry
+            .unwrap_or_else(|| *self.trajectory.geometry());
+        let parameters = if self.backlash.is_some() {
+            self.plant.with_motor_inertia(0.0)?
+        } else {
+            self.plant
+        };
+        Ok(DeltaPlant(DeltaDynamics::new(geometry, parameters)))
     }
 
     /// The loop with the scenario's inputs and plant effects (each a pass-through when off:
@@ -417,7 +503,12 @@ impl Scenario {
         };
         let plant = FrictionPlant::new(plant, self.friction);
         let mut law = DigitalLaw::new(law, self.effects, self.timing.control_period())?;
+        let backlash = match self.backlash {
+            Some(joint) => Some(BacklashDrive::uniform(joint.gear, joint.motor_inertia)?),
+            None => None,
+        };
         let mut simulation = Simulation::new(plant, &self.reference)
+            .with_backlash(backlash)
             .with_noise(noise)
             .with_disturbance(self.disturbance)
             .with_substeps(self.timing.substeps())?
