@@ -2,6 +2,7 @@
 
 mod error;
 pub mod reproduction;
+pub mod robustness;
 pub mod simulation;
 pub mod tuning;
 
