@@ -7,6 +7,7 @@ use delta_pid::controllers::{ParallelPid, StandardPid};
 
 use crate::commands::freq::FreqArgs;
 use crate::commands::kinematics::{DynamicsArgs, FkArgs, IkArgs};
+use crate::commands::montecarlo::MonteCarloArgs;
 use crate::commands::reproduce::{ConfigArgs, ReproduceArgs};
 use crate::commands::simulate::SimulateArgs;
 use crate::commands::tune::TuneArgs;
@@ -50,6 +51,8 @@ pub(crate) enum Command {
     Reproduce(ReproduceArgs),
     /// The configuration file: print the default (the paper's values) or check one.
     Config(ConfigArgs),
+    /// Monte-Carlo robustness: tracking errors over an uncertainty set of plants, per controller.
+    Montecarlo(MonteCarloArgs),
 }
 
 /// `--config FILE`, shared by every command that has settings.

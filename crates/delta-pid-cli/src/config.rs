@@ -72,7 +72,7 @@ pub(crate) enum ConfigError {
     },
 }
 
-fn location(field: Option<&str>, line: Option<usize>) -> String {
+pub(crate) fn location(field: Option<&str>, line: Option<usize>) -> String {
     match (field, line) {
         (None, None) => String::new(),
         (None, Some(l)) => format!(" (line {l})"),
@@ -551,12 +551,16 @@ fn non_negative(field: &'static str, v: f64) -> Result<(), ConfigError> {
 }
 
 /// 1-based line of a byte offset.
-fn line_of_offset(text: &str, offset: usize) -> usize {
+pub(crate) fn line_of_offset(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
 /// The dotted path of the innermost key whose value contains `offset` in the parsed document.
-fn field_at(table: &dyn toml_edit::TableLike, offset: usize, prefix: &str) -> Option<String> {
+pub(crate) fn field_at(
+    table: &dyn toml_edit::TableLike,
+    offset: usize,
+    prefix: &str,
+) -> Option<String> {
     for (key, item) in table.iter() {
         let path = if prefix.is_empty() {
             key.to_string()
@@ -609,7 +613,7 @@ fn key_named_in(
 }
 
 /// Where the key of a dotted `field` is written in the parsed document, if it is.
-fn offset_of_field(table: &dyn toml_edit::TableLike, field: &str) -> Option<usize> {
+pub(crate) fn offset_of_field(table: &dyn toml_edit::TableLike, field: &str) -> Option<usize> {
     let (head, rest) = field.split_once('.').unwrap_or((field, ""));
     let (key, item) = table.get_key_value(head)?;
     if rest.is_empty() {

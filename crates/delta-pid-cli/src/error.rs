@@ -48,6 +48,18 @@ pub(crate) enum CliError {
         /// What plotters reported.
         reason: String,
     },
+    /// The uncertainty file of `montecarlo` cannot be read or used (exit code 2).
+    #[error("uncertainty {}{}: {message}", path.display(), crate::config::location(field.as_deref(), *line))]
+    Uncertainty {
+        /// The file.
+        path: PathBuf,
+        /// The field at fault, where known.
+        field: Option<String>,
+        /// 1-based line, where known.
+        line: Option<usize>,
+        /// What was wrong, on one line.
+        message: String,
+    },
 }
 
 impl From<ConfigError> for CliError {
@@ -60,7 +72,11 @@ impl CliError {
     /// Process exit code: 2 for bad input, 1 for a failure while running.
     pub(crate) fn exit_code(&self) -> u8 {
         match self {
-            Self::Invalid(_) | Self::Flag { .. } | Self::Config(_) | Self::Usage(_) => 2,
+            Self::Invalid(_)
+            | Self::Flag { .. }
+            | Self::Config(_)
+            | Self::Usage(_)
+            | Self::Uncertainty { .. } => 2,
             Self::Failed(_) | Self::Io { .. } | Self::Figure { .. } => 1,
         }
     }

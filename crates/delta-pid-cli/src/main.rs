@@ -31,6 +31,7 @@ fn main() -> ExitCode {
         Command::Tune(a) => commands::tune::run(&a),
         Command::Reproduce(a) => commands::reproduce::run(&a),
         Command::Config(a) => commands::reproduce::config(&a),
+        Command::Montecarlo(a) => commands::montecarlo::run(&a),
     };
     match result {
         Ok(out) => {

@@ -2,6 +2,7 @@
 
 pub(crate) mod freq;
 pub(crate) mod kinematics;
+pub(crate) mod montecarlo;
 pub(crate) mod reproduce;
 pub(crate) mod simulate;
 pub(crate) mod tune;

@@ -13,7 +13,7 @@
 //!   `rayon` — bit-identical to the serial run, which the tests check.
 //! * [`Study`]: every run's metrics or failure ([`RunOutcome`]: diverged, a joint limit hit,
 //!   another failure — counted, never dropped) and per controller a [`ControllerSummary`]:
-//!   mean, median, 5th and 95th percentiles and the worst case of the RMS and maximum errors per
+//!   mean, median, 5th, 25th, 75th and 95th percentiles and the worst case of the RMS and maximum errors per
 //!   axis, over the completed runs. Percentiles interpolate linearly between order statistics
 //!   (definition 7 of Hyndman & Fan, "Sample quantiles in statistical packages", The American
 //!   Statistician 50(4), 1996, 361–365; NumPy's and R's default).
@@ -296,6 +296,10 @@ pub struct Stats {
     pub median: f64,
     /// 5th percentile.
     pub p5: f64,
+    /// 25th percentile (first quartile).
+    pub p25: f64,
+    /// 75th percentile (third quartile).
+    pub p75: f64,
     /// 95th percentile.
     pub p95: f64,
     /// Largest value: the worst case.
@@ -310,6 +314,7 @@ impl Stats {
     /// let s = Stats::of(&[3.0, 1.0, 2.0, 4.0, 5.0]);
     /// assert_eq!((s.mean, s.median, s.worst), (3.0, 3.0, 5.0));
     /// assert!((s.p5 - 1.2).abs() < 1e-12 && (s.p95 - 4.8).abs() < 1e-12);
+    /// assert_eq!((s.p25, s.p75), (2.0, 4.0));
     /// assert!(Stats::of(&[]).mean.is_nan());
     /// ```
     #[must_use]
@@ -319,6 +324,8 @@ impl Stats {
                 mean: f64::NAN,
                 median: f64::NAN,
                 p5: f64::NAN,
+                p25: f64::NAN,
+                p75: f64::NAN,
                 p95: f64::NAN,
                 worst: f64::NAN,
             };
@@ -337,6 +344,8 @@ impl Stats {
             mean: sorted.iter().sum::<f64>() / n as f64,
             median: quantile(0.5),
             p5: quantile(0.05),
+            p25: quantile(0.25),
+            p75: quantile(0.75),
             p95: quantile(0.95),
             worst: sorted[n - 1],
         }
