@@ -283,6 +283,9 @@ pub(crate) struct RobustnessConfig {
     pub(crate) disturbance_end_s: f64,
     /// Multiplier of every plant mass (1 = nominal; the controller keeps the nominal model).
     pub(crate) plant_mass_scale: f64,
+    /// Runs per controller of `reproduce`'s Monte-Carlo section "Robustness beyond the paper"
+    /// (not in the paper; 1000 by default, `reproduce --mc-runs N` overrides).
+    pub(crate) monte_carlo_runs: u64,
 }
 
 impl Default for RobustnessConfig {
@@ -295,6 +298,7 @@ impl Default for RobustnessConfig {
             disturbance_start_s: 4.0,
             disturbance_end_s: 8.0,
             plant_mass_scale: 1.0,
+            monte_carlo_runs: delta_pid::reproduction::DEFAULT_MONTE_CARLO_RUNS,
         }
     }
 }

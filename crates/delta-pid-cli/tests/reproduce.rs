@@ -29,6 +29,8 @@ fn reproduce_writes_the_report_quietly() {
         "--seeds",
         "1",
         "--quiet",
+        "--mc-runs",
+        "3",
     ]);
     assert!(
         out.status.success(),
@@ -40,6 +42,17 @@ fn reproduce_writes_the_report_quietly() {
     assert!(stdout.contains("report.md"));
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(report.contains("1 tuning seeds per algorithm"));
+    // The Monte-Carlo section with its runs, figures and the Table VII emulation.
+    assert!(report.contains("## Robustness beyond the paper"));
+    assert!(report.contains("### Table VII, emulated") && report.contains("not a reproduction"));
+    assert!(report.contains("| 0.3 kg |") && report.contains("1.172, 0.940, 1.760"));
+    let runs = std::fs::read_to_string(dir.join("robustness_runs.csv")).unwrap();
+    assert_eq!(
+        runs.lines().count(),
+        1 + 2 * 3,
+        "header + 3 runs of each controller"
+    );
+    assert!(dir.join("robustness_rms.svg").exists() && dir.join("robustness.json").exists());
     for f in [
         "report.md",
         "results.json",
@@ -140,6 +153,8 @@ fn a_changed_robot_leaves_the_paper_tables_out() {
         "--seeds",
         "1",
         "--quiet",
+        "--mc-runs",
+        "0",
         "--config",
         file.to_str().unwrap(),
     ]);

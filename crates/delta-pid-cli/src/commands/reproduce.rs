@@ -27,6 +27,10 @@ pub(crate) struct ReproduceArgs {
     /// No progress on stderr.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Runs per controller of the Monte-Carlo section (default: the config's
+    /// `robustness.monte_carlo_runs`, 1000; 0 skips the section).
+    #[arg(long, value_name = "N")]
+    pub(crate) mc_runs: Option<u64>,
 }
 
 /// Arguments of `config`.
@@ -84,6 +88,16 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
             bar.set_message("writing figures, CSV, results.json, report.md");
             write_report(&r, &args.out)
         });
+    let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
+    let written = written.and_then(|mut files| {
+        if mc_runs > 0 {
+            bar.set_message(format!(
+                "robustness beyond the paper: 2 x {mc_runs} Monte-Carlo runs, Table VII emulation"
+            ));
+            files.extend(crate::report::robustness::append(&args.out, mc_runs)?);
+        }
+        Ok(files)
+    });
     bar.finish_and_clear();
     let files = written?;
     let mut out = format!(

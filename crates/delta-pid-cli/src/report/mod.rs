@@ -5,6 +5,7 @@
 
 pub(crate) mod figure;
 mod markdown;
+pub(crate) mod robustness;
 
 use std::path::Path;
 

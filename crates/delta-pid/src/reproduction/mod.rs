@@ -31,7 +31,13 @@
 //! # Ok::<(), delta_pid::Error>(())
 //! ```
 
+mod robustness;
 mod serialize;
+
+pub use robustness::{
+    BeyondThePaper, DEFAULT_MONTE_CARLO_RUNS, DEFAULT_MONTE_CARLO_SEED, RobustnessPlan,
+    TABLE_VII_EMULATION, TABLE_VII_LOAD_100G, TABLE_VII_LOAD_300G, TableViiRow,
+};
 
 use crate::Error;
 use crate::controllers::{

@@ -521,7 +521,7 @@ impl Scenario {
 }
 
 /// RMS errors as printed in the paper (Tables IV and VI).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PublishedRms {
     /// RMS position error (x, y, z), mm.
     pub rms_position_mm: [f64; 3],
