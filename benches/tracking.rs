@@ -6,6 +6,12 @@
 //!
 //! * `tracking/run/*`: one [`Scenario::run`] of a prepared scenario (the reference is sampled once
 //!   per scenario and shared by its runs) — the closed loop itself;
+//! * `tracking/run/robustness_robust_pid_plant_effects`: Table VI inputs plus gear backlash
+//!   ([`GearedJoint::ASSUMED`]), joint friction and a 16-bit encoder — every plant effect but the
+//!   computation delay and the torque rate limit: with backlash the delay makes the eq. 32 loop
+//!   diverge (≈ 1.1 s), and so does a 10 kN·m/s rate limit under the Table VI inputs (8.12 s);
+//! * `tracking/montecarlo/one_run`: one run of a Monte-Carlo study over the default uncertainty
+//!   (drawing the plant, building its scenario, the run with backlash and friction), serial;
 //! * `tracking/setup/table_iii`: preparing a scenario (validating Table III every 1 ms and
 //!   sampling the reference at 1 kHz), paid once per scenario.
 
@@ -14,7 +20,10 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use delta_pid::simulation::{Controller, Scenario, Timing};
+use delta_pid::robustness::{MonteCarlo, Uncertainty};
+use delta_pid::simulation::{
+    Controller, EncoderQuantisation, GearedJoint, JointFriction, Scenario, StribeckFriction, Timing,
+};
 
 fn run(c: &mut Criterion) {
     let mut group = c.benchmark_group("tracking/run");
@@ -46,12 +55,37 @@ fn run(c: &mut Criterion) {
                 .expect("valid timing"),
             Controller::RobustPid,
         ),
+        (
+            "robustness_robust_pid_plant_effects",
+            Scenario::robustness()
+                .with_backlash(Some(GearedJoint::ASSUMED))
+                .with_friction(Some(JointFriction::uniform(
+                    StribeckFriction::ASSUMED_SERVO,
+                )))
+                .with_encoder(Some(EncoderQuantisation::new(1 << 16).expect("valid"))),
+            Controller::RobustPid,
+        ),
     ];
     for (name, scenario, controller) in cases {
+        // A bench of a failing run would time its early stop.
+        scenario
+            .run(&controller)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
         group.bench_function(name, |b| {
             b.iter(|| black_box(scenario.run(black_box(&controller))).map(|r| r.metrics))
         });
     }
+    group.finish();
+}
+
+fn montecarlo(c: &mut Criterion) {
+    let mut group = c.benchmark_group("tracking/montecarlo");
+    let mc = MonteCarlo::new(Uncertainty::default(), 1, 2023)
+        .expect("valid study")
+        .with_parallel(false);
+    group.bench_function("one_run", |b| {
+        b.iter(|| black_box(mc.run(black_box(&[Controller::RobustPid]))).map(|s| s.runs.len()))
+    });
     group.finish();
 }
 
@@ -61,5 +95,5 @@ fn setup(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, run, setup);
+criterion_group!(benches, run, montecarlo, setup);
 criterion_main!(benches);
