@@ -10,9 +10,9 @@ use robot_sim::ctc_control::{ComputedTorque, DiscretePid, JointPids, ParallelPid
 use robot_sim::delta_dynamics::{DynamicsError, DynamicsModel, DynamicsTerms};
 use robot_sim::nalgebra::{Matrix2, Vector2};
 use robot_sim::{
-    DigitalLaw, EncoderQuantisation, FrictionPlant, JointFriction, LoopEffects, ModelPlant,
-    NoTaskSpace, ReferencePoint, ReferenceTrack, Simulation, SinusoidalDisturbance,
-    StribeckFriction, TorqueRateLimit, UniformNoise,
+    BacklashDrive, DigitalLaw, EncoderQuantisation, FrictionPlant, GearBacklash, JointFriction,
+    LoopEffects, ModelPlant, NoTaskSpace, ReferencePoint, ReferenceTrack, Simulation,
+    SinusoidalDisturbance, StribeckFriction, TorqueRateLimit, UniformNoise,
 };
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
@@ -54,7 +54,7 @@ fn runs_allocate_nothing_per_step() {
         let pid =
             DiscretePid::new(ParallelPid::new(400.0, 100.0, 40.0, 0.004).unwrap(), 1e-3).unwrap();
         let ctc = ComputedTorque::new(Axes, JointPids::<2>::uniform(pid));
-        // The plant effects: friction, encoder, rate limit, delay, joint limits.
+        // The plant effects: friction, backlash, encoder, rate limit, delay, joint limits.
         let loop_effects = LoopEffects {
             encoder: effects.then(|| EncoderQuantisation::new(4096).unwrap()),
             rate_limit: effects.then(|| TorqueRateLimit::uniform(1e3).unwrap()),
@@ -72,6 +72,10 @@ fn runs_allocate_nothing_per_step() {
             .with_substeps(2)
             .unwrap()
             .with_series(record)
+            .with_backlash(
+                effects
+                    .then(|| BacklashDrive::uniform(GearBacklash::ASSUMED_GEARHEAD, 0.5).unwrap()),
+            )
             .with_joint_limits(Vector2::repeat(-2.0), Vector2::repeat(2.0))
             .unwrap();
         let region = Region::new(GLOBAL);
