@@ -65,7 +65,7 @@ pub struct BeyondThePaper {
 }
 
 /// The emulation's plant, as the report states it.
-pub const TABLE_VII_EMULATION: &str = "emulation, not a reproduction: Eq. 32 on the nominal \
+pub const TABLE_VII_EMULATION: &str = "Emulation, not a reproduction: Eq. 32 on the nominal \
 scenario (no injected noise or disturbance), plant load 0.1 or 0.3 kg (controller model: Table I, \
 0.1 kg), gear backlash GearedJoint::ASSUMED (play 0.2 deg, 700 N m/rad, 0.5 N m s/rad, motor-side \
 inertia 0.01 kg m^2, the motor measured) and joint friction StribeckFriction::ASSUMED_SERVO \

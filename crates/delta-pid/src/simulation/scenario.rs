@@ -25,7 +25,7 @@ use crate::Error;
 /// motor shaft's inertia `Im = 1.8e-4 kg·m²` and adds it to each joint unscaled; behind a reduction
 /// gear of ratio `n` the motor reflects `n²·Im` (a ratio of 7.5 gives 0.01 kg·m²). With
 /// `Jm = 1.8e-4` the eq. 32 loop destabilises the free motor inside the gap at 1 kHz (measured:
-/// the motor rate passes 1000 rad/s after 4 ms, whatever the RK4 step), so the assumed
+/// the motor rate passes 1000 rad/s after 4 ms with 2, 4 or 8 RK4 substeps), so the assumed
 /// `Jm = 0.01 kg·m²` with [`GearBacklash::ASSUMED_GEARHEAD`] (play 0.2°, 700 N·m/rad,
 /// 0.5 N·m·s/rad).
 ///
