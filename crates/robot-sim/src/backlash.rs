@@ -586,6 +586,7 @@ mod tests {
     }
 
     #[test]
+    #[allow(clippy::float_cmp)] // exact oddness is the property
     fn gear_parameters_are_validated_and_the_dead_zone_is_odd() {
         for (args, name) in [
             ((-1e-3, 700.0, 0.0), "backlash_width"),
@@ -602,7 +603,7 @@ mod tests {
         let g = GearBacklash::ASSUMED_GEARHEAD;
         for k in -100..=100 {
             let d = f64::from(k) * 1e-4;
-            assert_eq!(g.deflection(-d).to_bits(), (-g.deflection(d)).to_bits());
+            assert_eq!(g.deflection(-d), -g.deflection(d)); // exact (±0 compare equal)
             assert!(g.deflection(d).abs() <= d.abs());
             assert_eq!(g.deflection(d) == 0.0, d.abs() <= g.half_width());
         }
