@@ -7,6 +7,7 @@ use delta_pid::controllers::{ParallelPid, StandardPid};
 
 use crate::commands::freq::FreqArgs;
 use crate::commands::kinematics::{DynamicsArgs, FkArgs, IkArgs};
+use crate::commands::montecarlo::MonteCarloArgs;
 use crate::commands::reproduce::{ConfigArgs, ReproduceArgs};
 use crate::commands::simulate::SimulateArgs;
 use crate::commands::step::StepArgs;
@@ -57,6 +58,8 @@ pub(crate) enum Command {
     /// Closed-loop step responses of a PID on any rational plant (delay via Padé): rise time,
     /// overshoot, settling time, IAE, peak, final value, poles.
     Step(StepArgs),
+    /// Monte-Carlo robustness: tracking errors over an uncertainty set of plants, per controller.
+    Montecarlo(MonteCarloArgs),
 }
 
 /// `--config FILE`, shared by every command that has settings.

@@ -113,7 +113,7 @@ impl From<LimitError> for ConfigError {
     }
 }
 
-fn location(field: Option<&str>, line: Option<usize>) -> String {
+pub(crate) fn location(field: Option<&str>, line: Option<usize>) -> String {
     match (field, line) {
         (None, None) => String::new(),
         (None, Some(l)) => format!(" (line {l})"),
@@ -340,6 +340,9 @@ pub(crate) struct RobustnessConfig {
     pub(crate) disturbance_end_s: f64,
     /// Multiplier of every plant mass (1 = nominal; the controller keeps the nominal model).
     pub(crate) plant_mass_scale: f64,
+    /// Runs per controller of `reproduce`'s Monte-Carlo section "Robustness beyond the paper"
+    /// (not in the paper; 1000 by default, `reproduce --mc-runs N` overrides).
+    pub(crate) monte_carlo_runs: u64,
 }
 
 impl Default for RobustnessConfig {
@@ -352,6 +355,7 @@ impl Default for RobustnessConfig {
             disturbance_start_s: 4.0,
             disturbance_end_s: 8.0,
             plant_mass_scale: 1.0,
+            monte_carlo_runs: delta_pid::reproduction::DEFAULT_MONTE_CARLO_RUNS,
         }
     }
 }
@@ -866,12 +870,16 @@ fn array_length_mismatch(
 }
 
 /// 1-based line of a byte offset.
-fn line_of_offset(text: &str, offset: usize) -> usize {
+pub(crate) fn line_of_offset(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
 /// The dotted path of the innermost key whose value contains `offset` in the parsed document.
-fn field_at(table: &dyn toml_edit::TableLike, offset: usize, prefix: &str) -> Option<String> {
+pub(crate) fn field_at(
+    table: &dyn toml_edit::TableLike,
+    offset: usize,
+    prefix: &str,
+) -> Option<String> {
     for (key, item) in table.iter() {
         let path = if prefix.is_empty() {
             key.to_string()
@@ -924,7 +932,7 @@ fn key_named_in(
 }
 
 /// Where the key of a dotted `field` is written in the parsed document, if it is.
-fn offset_of_field(table: &dyn toml_edit::TableLike, field: &str) -> Option<usize> {
+pub(crate) fn offset_of_field(table: &dyn toml_edit::TableLike, field: &str) -> Option<usize> {
     let (head, rest) = field.split_once('.').unwrap_or((field, ""));
     let (key, item) = table.get_key_value(head)?;
     if rest.is_empty() {

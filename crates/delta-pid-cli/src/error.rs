@@ -54,6 +54,18 @@ pub(crate) enum CliError {
     /// Writing to stdout failed (exit code 1; a closed pipe is not an error, see `main`).
     #[error("stdout: {0}")]
     Stdout(#[source] std::io::Error),
+    /// The uncertainty file of `montecarlo` cannot be read or used (exit code 2).
+    #[error("uncertainty {}{}: {message}", path.display(), crate::config::location(field.as_deref(), *line))]
+    Uncertainty {
+        /// The file.
+        path: PathBuf,
+        /// The field at fault, where known.
+        field: Option<String>,
+        /// 1-based line, where known.
+        line: Option<usize>,
+        /// What was wrong, on one line.
+        message: String,
+    },
 }
 
 impl From<ConfigError> for CliError {
@@ -70,7 +82,8 @@ impl CliError {
             | Self::Flag { .. }
             | Self::Config(_)
             | Self::Usage(_)
-            | Self::Limit(_) => 2,
+            | Self::Limit(_)
+            | Self::Uncertainty { .. } => 2,
             Self::Failed(_) | Self::Io { .. } | Self::Figure { .. } | Self::Stdout(_) => 1,
         }
     }

@@ -39,6 +39,7 @@ fn main() -> ExitCode {
         Command::Config(a) => commands::reproduce::config(&a),
         Command::Pareto(a) => commands::pareto::run(&a),
         Command::Step(a) => commands::step::run(&a),
+        Command::Montecarlo(a) => commands::montecarlo::run(&a),
     };
     match result.and_then(|out| print_stdout(&out)) {
         Ok(()) => ExitCode::SUCCESS,

@@ -34,6 +34,10 @@ pub(crate) struct ReproduceArgs {
     /// beyond-pid.md and beyond-pid.json (the config's optimizer, seed 1).
     #[arg(long)]
     pub(crate) beyond_pid: bool,
+    /// Runs per controller of the Monte-Carlo section (default: the config's
+    /// `robustness.monte_carlo_runs`, 1000; 0 skips the section).
+    #[arg(long, value_name = "N")]
+    pub(crate) mc_runs: Option<u64>,
 }
 
 /// Arguments of `config`.
@@ -124,7 +128,17 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
                 config.optimizer.generations,
             )
             .map_err(CliError::failed)?;
-            files.extend(crate::report::beyond_pid::write(&rows, &args.out)?);
+            files.extend(crate::report::beyond_pid::write(&rows, staged.path())?);
+        }
+        Ok(files)
+    });
+    let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
+    let written = written.and_then(|mut files| {
+        if mc_runs > 0 {
+            bar.set_message(format!(
+                "robustness beyond the paper: 2 x {mc_runs} Monte-Carlo runs, Table VII emulation"
+            ));
+            files.extend(crate::report::robustness::append(staged.path(), mc_runs)?);
         }
         Ok(files)
     });

@@ -7,6 +7,7 @@ pub(crate) mod beyond_pid;
 pub(crate) mod figure;
 mod markdown;
 pub(crate) mod tracking;
+pub(crate) mod robustness;
 
 use std::path::Path;
 
