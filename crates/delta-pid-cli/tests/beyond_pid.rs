@@ -57,8 +57,9 @@ fn freq_reports_the_adrc_and_the_fopid_with_their_own_keys() {
     ] {
         assert!(v[k].is_number(), "{k}: {v}");
     }
-    // Unverified stability (no Nyquist criterion yet): never feasible.
+    // Stable by the Nyquist criterion, but spec (d) fails: sup |T| = -13.8 dB (measured).
     assert_eq!(v["feasible"], false);
+    assert!((v["t_max_db"].as_f64().unwrap() + 13.846).abs() < 1e-3);
 
     // The PID path is unchanged.
     let v = json(&[

@@ -47,6 +47,8 @@ fn comparison_rows_and_what_they_say() {
     assert!(best_pid.report.feasible() && adrc.report.feasible());
     // The flat-phase ADRC reaches a lower J than the best PID under the same specs.
     assert!(adrc.report.cost < best_pid.report.cost);
-    // The FOPID row is never feasible until stability can be verified.
-    assert!(!rows[6].verified && !rows[6].report.feasible());
+    // The FOPID's stability is decided by the Nyquist criterion, and under the same specs its
+    // flat-phase optimum reaches a lower J than the best PID (issue 12's target).
+    assert!(rows[6].verified && rows[6].report.feasible());
+    assert!(rows[6].report.cost < best_pid.report.cost);
 }

@@ -78,20 +78,17 @@ fn fopid_parameterisation_at_integer_orders_is_the_eq23_pid() {
         r.cost,
         pid.cost
     );
-    // Without a Nyquist criterion the FOPID's stability is unverified: never feasible.
-    assert_eq!(r.stability, Stability::Unknown);
-    assert!(
-        r.constraint(ConstraintKind::ClosedLoopStability)
-            .unwrap()
-            .margin
-            < 0.0
+    // The Nyquist criterion decides the FOPID's stability; at integer orders it is the PID's
+    // Routh verdict, and the point is feasible exactly when the PID is.
+    assert_eq!(
+        matches!(r.stability, Stability::Stable { .. }),
+        matches!(pid.stability, Stability::Stable { .. })
     );
-    assert!(!r.feasible());
-    // Every other constraint is the PID's.
+    assert_eq!(r.feasible(), pid.feasible());
+    // Every constraint is the PID's.
     assert!(
         r.constraints
             .iter()
-            .filter(|c| c.kind != ConstraintKind::ClosedLoopStability)
             .all(|c| c.satisfied())
     );
 }

@@ -201,7 +201,7 @@ fn fopid_header(c: &FractionalPid) -> String {
     format!(
         "controller C(s) = (Kp + Ki s^-lambda + Kd s^mu)/(Tf s + 1), plant 1/s^2\n  \
          Kp = {}, Ki = {}, Kd = {}, lambda = {}, mu = {}, Tf = {} s\n  \
-         (closed-loop stability of the fractional loop is not verified: no Nyquist criterion yet)",
+         (closed-loop stability of the fractional loop by the Nyquist criterion)",
         c.kp(),
         c.ki(),
         c.kd(),

@@ -15,8 +15,8 @@ pub(crate) fn markdown(rows: &[BeyondPidRow]) -> String {
         "# Beyond PID: linear ADRC and FOPID (not in the paper)\n\n\
          Same specs (a)-(e), same cost J (eq. 24), same scenarios. The PIDs run without \
          feed-forward (the paper's tables); the ADRC rows marked r, r', r'' feed the reference \
-         derivatives through their own law. The FOPID's closed-loop stability is not verified \
-         (no Nyquist criterion yet), so its row is not an optimum.\n\n",
+         derivatives through their own law. The FOPID's loop is not rational: its closed-loop \
+         stability is decided by the Nyquist criterion.\n\n",
     );
     let _ = writeln!(
         out,
@@ -76,7 +76,7 @@ mod tests {
     use delta_pid::swarm_opt::{AnyAlgorithm, PsoDe};
 
     #[test]
-    fn the_section_has_one_line_per_row_and_marks_the_unverified_fopid() {
+    fn the_section_has_one_line_per_row() {
         let algorithm: AnyAlgorithm = PsoDe::default().into();
         let rows =
             delta_pid::reproduction::beyond_pid::beyond_pid(&LoopSpec::paper(), algorithm, 1, 5)
@@ -84,7 +84,7 @@ mod tests {
         let md = super::markdown(&rows);
         let table: Vec<&str> = md.lines().filter(|l| l.starts_with('|')).collect();
         assert_eq!(table.len(), rows.len() + 2);
-        assert!(md.contains("FOPID") && md.contains("(stability unverified)"));
+        assert!(md.contains("FOPID"));
         let dir = std::env::temp_dir().join(format!("beyond-pid-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let files = super::write(&rows, &dir).unwrap();

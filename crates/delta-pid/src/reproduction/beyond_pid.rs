@@ -12,9 +12,9 @@
 //!   [`AdrcReference::Derivatives`] variant feeds θ̇d and θ̈d through its own law, which is why
 //!   its nominal error nearly vanishes — compare it with the PIDs under noise, disturbance and
 //!   load rather than nominally;
-//! * the FOPID's closed-loop stability is not verified (no Nyquist criterion in `freqspec` yet),
-//!   so its tuning ranks every candidate as equally infeasible on that constraint and its row is
-//!   **not** an optimum; it is marked `verified = false`.
+//! * the FOPID's closed-loop stability is decided by `freqspec`'s Nyquist criterion (the loop is
+//!   not rational); its row is marked `verified` when that criterion reached a verdict (a
+//!   [`Stability::Unknown`](crate::freqspec::Stability::Unknown) would count as a violation).
 //!
 //! [`FeedForward::None`]: crate::control::FeedForward::None
 
@@ -42,7 +42,8 @@ pub struct BeyondPidRow {
     pub parameters: Vec<(&'static str, f64)>,
     /// Specs (a)–(e) and J of the loop with 1/s² (general analysis).
     pub report: SpecReport,
-    /// Whether closed-loop stability was verified (false for the FOPID: no Nyquist yet).
+    /// Whether closed-loop stability was verified (Routh–Hurwitz for the rational loops, the
+    /// Nyquist criterion for the FOPID).
     pub verified: bool,
     /// RMS of Xd − X (mm, x y z), Table IV scenario.
     pub nominal_rms_mm: [f64; 3],
@@ -146,11 +147,12 @@ pub fn beyond_pid(
         ("mu", c.mu()),
         ("tf", c.tf()),
     ];
+    let verified = !matches!(fopid.report.stability, crate::freqspec::Stability::Unknown);
     rows.push(row(
-        "FOPID flat-phase (unverified)",
+        "FOPID flat-phase",
         params,
         fopid.report,
-        false,
+        verified,
         JointController::Fopid {
             gains: c,
             band: OustaloupBand::DELTA_1KHZ,
