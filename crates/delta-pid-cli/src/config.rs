@@ -470,6 +470,12 @@ impl Config {
             1,
             limits::MAX_SEEDS,
         )?;
+        limits::count(
+            Name::field("robustness.monte_carlo_runs"),
+            self.robustness.monte_carlo_runs,
+            0,
+            limits::MAX_MC_RUNS,
+        )?;
         let tuning = self.tuning()?;
         for (field, np) in [
             ("optimizer.pso_de.population", o.pso_de.population()),

@@ -15,6 +15,7 @@
 //! | memory estimate of a command | [`MAX_MEMORY_BYTES`] = 1 GiB | |
 //! | bytes a command writes | [`MAX_OUTPUT_BYTES`] = 1 GiB | |
 //! | frequency grid of the specs | [`MAX_GRID_POINTS`] = 100 000 | 250 × the paper's 400; every evaluation sweeps it |
+//! | Monte-Carlo runs per controller | [`MAX_MC_RUNS`] = 100 000 | about 30 min of CPU at 17 ms a run; every run's metrics are kept |
 //! | a configuration file | [`MAX_CONFIG_BYTES`] = 1 MiB | read only from a regular file |
 //!
 //! A size past its cap, or a command whose [`Estimate`] passes a cap, is bad input (exit 2) with
@@ -69,6 +70,9 @@ pub(crate) const MAX_OUTPUT_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 pub(crate) const MAX_GRID_POINTS: u64 = 100_000;
 /// The paper's grid: 10 decades at 40 points (an evaluation's cost is measured there).
 pub(crate) const PAPER_GRID_POINTS: f64 = 400.0;
+/// Monte-Carlo runs per controller (`montecarlo --runs`, `reproduce --mc-runs`,
+/// `robustness.monte_carlo_runs`).
+pub(crate) const MAX_MC_RUNS: u64 = 100_000;
 /// Largest configuration file.
 pub(crate) const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
 

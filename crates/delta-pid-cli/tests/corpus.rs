@@ -163,6 +163,8 @@ fn integer_flags() {
     let out_dir = scratch("int-out");
     let never = out_dir.join("never");
     let never = never.to_str().unwrap();
+    let mc_out = out_dir.join("mc");
+    let mc_out = mc_out.to_str().unwrap();
     let mut failures = Vec::new();
     let mut cases = 0;
     for v in HUGE_AND_TINY_INTEGERS {
@@ -194,6 +196,25 @@ fn integer_flags() {
             (
                 vec!["reproduce", "--seeds", v, "--out", never, "--quiet"],
                 "--seeds",
+                Allow::Input,
+            ),
+            (
+                vec!["montecarlo", "--runs", v, "--json"],
+                "--runs",
+                Allow::Input,
+            ),
+            (
+                vec![
+                    "reproduce",
+                    "--mc-runs",
+                    v,
+                    "--seeds",
+                    "1",
+                    "--out",
+                    mc_out,
+                    "--quiet",
+                ],
+                "--mc-runs",
                 Allow::Input,
             ),
             (
@@ -492,6 +513,8 @@ fn config_fields() {
                     &p,
                     "--seeds",
                     "1",
+                    "--mc-runs",
+                    "0",
                     "--out",
                     &out_s,
                     "--quiet",
@@ -679,6 +702,9 @@ fn output_folders() {
             "--seeds".into(),
             seeds.into(),
             "--quiet".into(),
+            // The Monte-Carlo section (2 x 1000 runs by default) is not what this test is about.
+            "--mc-runs".into(),
+            "0".into(),
         ]
     };
     // Refused before any work: a file, a folder of other files, an unwritable place.
@@ -707,7 +733,16 @@ fn output_folders() {
     // Two runs racing into one new folder: both succeed, the folder is one whole report.
     let spawn = |seeds: &str| {
         Command::new(BIN)
-            .args(["reproduce", "--out", t, "--seeds", seeds, "--quiet"])
+            .args([
+                "reproduce",
+                "--out",
+                t,
+                "--seeds",
+                seeds,
+                "--mc-runs",
+                "0",
+                "--quiet",
+            ])
             .stdout(std::process::Stdio::null())
             .spawn()
             .unwrap()

@@ -3,7 +3,7 @@
 
 use delta_pid::Error;
 use delta_pid::controllers::{FractionalPid, LinearAdrc};
-use delta_pid::freqspec::{ConstraintKind, LoopSpec, Stability, TransferFunction};
+use delta_pid::freqspec::{LoopSpec, Stability, TransferFunction};
 use delta_pid::swarm_opt::{AnyAlgorithm, Problem, PsoDe};
 use delta_pid::tuning::{
     AdrcBandwidths, BEST_KNOWN, FopidGains, Parameterisation, SearchScale, TuningObjective,
@@ -86,11 +86,7 @@ fn fopid_parameterisation_at_integer_orders_is_the_eq23_pid() {
     );
     assert_eq!(r.feasible(), pid.feasible());
     // Every constraint is the PID's.
-    assert!(
-        r.constraints
-            .iter()
-            .all(|c| c.satisfied())
-    );
+    assert!(r.constraints.iter().all(|c| c.satisfied()));
 }
 
 #[test]

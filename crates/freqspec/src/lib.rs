@@ -6,9 +6,9 @@ mod bode;
 mod delay;
 mod error;
 mod fopid;
+mod lti;
 mod margins;
 pub mod nyquist;
-mod lti;
 mod pade;
 mod pid;
 mod pid_loop;
@@ -32,12 +32,12 @@ pub use controllers::{
 };
 pub use delay::{Delay, DelayedPlant};
 pub use error::{FreqSpecError, Result};
+pub use lti::{feedback, polynomial_roots};
 pub use margins::{DiskMargin, LoopMargins, MarginOptions, all_margins, delay_margin};
 pub use num_complex::Complex64;
 pub use nyquist::{
     NyquistChecked, NyquistReport, OpenLoopPoles, nyquist, nyquist_stability, routh_hurwitz,
 };
-pub use lti::{feedback, polynomial_roots};
 pub use pade::MAX_PADE_ORDER;
 pub use pid_loop::PidLoop;
 pub use response::{

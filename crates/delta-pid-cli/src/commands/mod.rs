@@ -3,8 +3,8 @@
 pub(crate) mod controller_choice;
 pub(crate) mod freq;
 pub(crate) mod kinematics;
-pub(crate) mod pareto;
 pub(crate) mod montecarlo;
+pub(crate) mod pareto;
 pub(crate) mod reproduce;
 pub(crate) mod simulate;
 pub(crate) mod step;

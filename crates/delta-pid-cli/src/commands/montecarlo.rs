@@ -189,6 +189,12 @@ fn load_uncertainty(path: Option<&Path>) -> Result<Uncertainty, CliError> {
 
 /// `delta-pid montecarlo`.
 pub(crate) fn run(args: &MonteCarloArgs) -> Output {
+    crate::limits::count(
+        crate::limits::Name::flag("--runs"),
+        args.runs,
+        1,
+        crate::limits::MAX_MC_RUNS,
+    )?;
     let uncertainty = load_uncertainty(args.uncertainty.as_deref())?;
     let mc = MonteCarlo::new(uncertainty, args.runs, args.seed)
         .map_err(|e| CliError::Flag {

@@ -56,6 +56,17 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let config = Config::load(args.config.as_deref())?;
     // Limits (crate::limits), before anything grows with the numbers.
     config.reproduce_estimate(args.seeds)?.check()?;
+    let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
+    crate::limits::count(
+        crate::limits::Name::either(
+            args.mc_runs.is_some(),
+            "--mc-runs",
+            "robustness.monte_carlo_runs",
+        ),
+        mc_runs,
+        0,
+        crate::limits::MAX_MC_RUNS,
+    )?;
     let plan = config.plan(args.seeds)?;
     // Refuse a bad or unwritable output before any work; written whole or not at all.
     let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
@@ -132,7 +143,6 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         }
         Ok(files)
     });
-    let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
     let written = written.and_then(|mut files| {
         if mc_runs > 0 {
             bar.set_message(format!(

@@ -6,8 +6,8 @@
 pub(crate) mod beyond_pid;
 pub(crate) mod figure;
 mod markdown;
-pub(crate) mod tracking;
 pub(crate) mod robustness;
+pub(crate) mod tracking;
 
 use std::path::Path;
 
