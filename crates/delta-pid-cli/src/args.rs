@@ -157,7 +157,7 @@ pub(crate) fn parse_plant(
     flag: &str,
     s: &str,
 ) -> Result<delta_pid::freqspec::TransferFunction, CliError> {
-    let usage = |why: String| CliError::Usage(format!("{flag} {s:?}: {why}"));
+    let usage = |why: String| CliError::Usage(format!("{flag}: {s:?}: {why}"));
     let (num, den) = s
         .split_once('/')
         .ok_or_else(|| usage("expected NUM/DEN, e.g. 1/1,3,3,1".into()))?;
