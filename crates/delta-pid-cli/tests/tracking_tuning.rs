@@ -203,3 +203,21 @@ fn bad_tracking_input_exits_2_with_one_line() {
         assert!(!dir.exists(), "{args:?}: bad input wrote {out}");
     }
 }
+
+/// Nelder–Mead starts infeasible on this problem and stays there: the answer is an infeasible
+/// controller, reported as such with its full-simulation errors (it used to exit 1 when the
+/// final report's simulation diverged).
+#[test]
+fn an_infeasible_outcome_is_reported_not_an_error() {
+    let v = json(&[
+        "tune",
+        "--objective",
+        "tracking",
+        "--algorithm",
+        "nelder-mead",
+        "--json",
+    ]);
+    assert_eq!(v["feasible"], false);
+    assert_eq!(v["objective"]["name"], "tracking");
+    assert!(v["rms_position_mm"]["nominal"].is_array(), "{v}");
+}

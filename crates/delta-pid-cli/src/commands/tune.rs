@@ -337,6 +337,15 @@ fn run_tracking(args: &TuneArgs, file: &crate::config::Config, algorithm: AnyAlg
             json!({"name": "tracking", "value": tracking.cost, "aggregate": aggregate.name()}),
         );
         obj.insert("rms_position_mm".into(), rms_by_scenario(tracking));
+        // A scenario whose run stopped early (its errors are null): why, by label.
+        let failures: serde_json::Map<String, serde_json::Value> = tracking
+            .scenarios
+            .iter()
+            .filter_map(|s| s.failure.as_ref().map(|f| (s.label.clone(), json!(f))))
+            .collect();
+        if !failures.is_empty() {
+            obj.insert("failures".into(), serde_json::Value::Object(failures));
+        }
         obj.insert("restarts".into(), json!(restarts));
         return Ok(format!("{v}\n"));
     }

@@ -343,6 +343,9 @@ pub struct ScenarioTracking {
     pub rms_joint_deg: [f64; 3],
     /// Maximum |x|, |y|, |z| errors (mm).
     pub max_position_mm: [f64; 3],
+    /// Why the simulation stopped before the end (it diverged, hit a joint limit, left the
+    /// workspace), when it did; every error above is then +∞ (`null` in JSON).
+    pub failure: Option<String>,
 }
 
 impl TuningReport for TrackingReport {
@@ -484,13 +487,28 @@ impl TuningObjective<StandardPid> for Tracking {
             .cases
             .iter()
             .map(|case| {
-                let m = Self::simulate(case, controller)?;
-                Ok(ScenarioTracking {
-                    label: case.label.clone(),
-                    rms_mm: rms_position(&m),
-                    rms_position_mm: m.rms_position_mm,
-                    rms_joint_deg: m.rms_joint_deg,
-                    max_position_mm: m.max_position_mm,
+                let pid = DiscretePid::new(*controller, case.scenario.timing().control_period())?;
+                // A run that stops early is an outcome of this controller, reported as such.
+                Ok(match case.scenario.run_with(JointPids::uniform(pid)) {
+                    Ok(r) => {
+                        let m = r.metrics;
+                        ScenarioTracking {
+                            label: case.label.clone(),
+                            rms_mm: rms_position(&m),
+                            rms_position_mm: m.rms_position_mm,
+                            rms_joint_deg: m.rms_joint_deg,
+                            max_position_mm: m.max_position_mm,
+                            failure: None,
+                        }
+                    }
+                    Err(e) => ScenarioTracking {
+                        label: case.label.clone(),
+                        rms_mm: f64::INFINITY,
+                        rms_position_mm: [f64::INFINITY; 3],
+                        rms_joint_deg: [f64::INFINITY; 3],
+                        max_position_mm: [f64::INFINITY; 3],
+                        failure: Some(e.to_string()),
+                    },
                 })
             })
             .collect::<Result<Vec<_>, Error>>()?;
