@@ -708,7 +708,9 @@ mod tests {
         let t = nominal().with_surrogate(false);
         let wild = StandardPid::with_eq23_filter(5000.0, 0.01, 0.001).unwrap();
         assert!(t.tracking_cost(&wild).is_infinite());
-        assert!(t.report(&wild).is_err());
+        // The report says so: +inf errors and the reason, not an error of the report.
+        let r = t.report(&wild).unwrap();
+        assert!(r.cost.is_infinite() && r.scenarios[0].failure.is_some());
         let s = nominal();
         assert!(s.tracking_cost(&wild).is_infinite());
     }
