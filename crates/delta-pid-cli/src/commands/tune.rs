@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use delta_pid::simulation::{Scenario, ScenarioKind};
-use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling};
+use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, GenerationRecord};
 use delta_pid::tuning::{
     Aggregate, Eq23Pid, Tracking, TrackingReport, TrackingScenario, TuningProblem, analyse,
     tune_best_of,
@@ -147,6 +147,22 @@ pub(crate) fn rms_by_scenario(report: &TrackingReport) -> serde_json::Value {
     serde_json::Value::Object(map)
 }
 
+/// The `history` of `tune --json`: one object per generation.
+fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Value> {
+    history
+        .iter()
+        .map(|h| {
+            json!({
+                "generation": h.generation,
+                "best_cost": h.best_objective,
+                "best_violation": h.best_violation,
+                "feasible_fraction": h.feasible_fraction,
+                "evaluations": h.evaluations,
+            })
+        })
+        .collect()
+}
+
 fn parse_algorithm(s: &str) -> Result<AnyAlgorithm, String> {
     s.parse()
         .map_err(|e: delta_pid::swarm_opt::Error| e.to_string())
@@ -228,19 +244,7 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     if args.json {
         // The values the optimizer saw (consistent with the history); feasibility also re-checked.
         let mut v = report_json(&outcome.gains, &outcome.report);
-        let history: Vec<_> = outcome
-            .history
-            .iter()
-            .map(|h| {
-                json!({
-                    "generation": h.generation,
-                    "best_cost": h.best_objective,
-                    "best_violation": h.best_violation,
-                    "feasible_fraction": h.feasible_fraction,
-                    "evaluations": h.evaluations,
-                })
-            })
-            .collect();
+        let history = history_json(&outcome.history);
         let obj = v.as_object_mut().expect("report_json builds an object");
         obj.insert("algorithm".into(), json!(outcome.algorithm.key()));
         obj.insert("seed".into(), json!(outcome.seed));
@@ -306,19 +310,7 @@ fn run_tracking(args: &TuneArgs, file: &crate::config::Config, algorithm: AnyAlg
     let feasible = outcome.feasible && spec_report.feasible();
     if args.json {
         let mut v = report_json(&outcome.gains, &tracking.spec);
-        let history: Vec<_> = outcome
-            .history
-            .iter()
-            .map(|h| {
-                json!({
-                    "generation": h.generation,
-                    "best_cost": h.best_objective,
-                    "best_violation": h.best_violation,
-                    "feasible_fraction": h.feasible_fraction,
-                    "evaluations": h.evaluations,
-                })
-            })
-            .collect();
+        let history = history_json(&outcome.history);
         let obj = v.as_object_mut().expect("report_json builds an object");
         obj.insert("algorithm".into(), json!(outcome.algorithm.key()));
         obj.insert("seed".into(), json!(outcome.seed));
