@@ -110,6 +110,14 @@ fn bench(c: &mut Criterion) {
     g.bench_function("all_margins_default_grid", |b| {
         b.iter(|| freqspec::all_margins(black_box(&delayed), &grid, opts).unwrap())
     });
+    let mut ws = freqspec::MarginWorkspace::new();
+    g.bench_function("workspace_default_grid", |b| {
+        b.iter(|| {
+            ws.analyze(black_box(&delayed), &grid, opts)
+                .unwrap()
+                .stability
+        })
+    });
     g.bench_function("all_margins_1e-3_1e3", |b| {
         b.iter(|| freqspec::all_margins(black_box(&delayed), &narrow, opts).unwrap())
     });

@@ -250,6 +250,90 @@ pub(crate) fn golden_max(mut f: impl FnMut(f64) -> f64, mut a: f64, mut b: f64) 
     if fc > fd { (c, fc) } else { (d, fd) }
 }
 
+/// Brent's method (parabolic interpolation safeguarded by golden-section steps) maximising f on
+/// [a, b] from an interior point `x0` with the known value `f0` = f(x0); returns (argmax, max).
+/// R. P. Brent, *Algorithms for Minimization without Derivatives* (1973), ch. 5: superlinear
+/// near a smooth maximum, so a peak bracketed by two grid steps is found in about ten
+/// evaluations (golden section needs about fifty to the same interval). The tolerance on the
+/// abscissa is 2e-8·|x| + 1e-10 — about √ε, below which the values of a smooth maximum are flat
+/// to rounding, so the maximum's value is accurate to rounding.
+pub(crate) fn brent_max(
+    mut f: impl FnMut(f64) -> f64,
+    mut a: f64,
+    mut b: f64,
+    x0: f64,
+    f0: f64,
+) -> (f64, f64) {
+    const CGOLD: f64 = 0.381_966_011_250_105_1;
+    // Minimise g = −f.
+    let (mut x, mut w, mut v) = (x0, x0, x0);
+    let (mut gx, mut gw, mut gv) = (-f0, -f0, -f0);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..100 {
+        let xm = 0.5 * (a + b);
+        let tol1 = 2e-8 * x.abs() + 1e-10;
+        let tol2 = 2.0 * tol1;
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // Parabola through (x, gx), (w, gw), (v, gv).
+            let r = (x - w) * (gx - gv);
+            let mut q = (x - v) * (gx - gw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = CGOLD * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let gu = -f(u);
+        if gu <= gx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, gv) = (w, gw);
+            (w, gw) = (x, gx);
+            (x, gx) = (u, gu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if gu <= gw || w.to_bits() == x.to_bits() {
+                (v, gv) = (w, gw);
+                (w, gw) = (u, gu);
+            } else if gu <= gv || v.to_bits() == x.to_bits() || v.to_bits() == w.to_bits() {
+                (v, gv) = (u, gu);
+            }
+        }
+    }
+    (x, -gx)
+}
+
 fn check(quantity: &'static str, omega: f64, v: f64) -> Result<f64> {
     if v.is_nan() {
         Err(FreqSpecError::NonFinite { quantity, omega })

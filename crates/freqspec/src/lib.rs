@@ -33,7 +33,9 @@ pub use controllers::{
 pub use delay::{Delay, DelayedPlant};
 pub use error::{FreqSpecError, Result};
 pub use lti::{feedback, polynomial_roots};
-pub use margins::{DiskMargin, LoopMargins, MarginOptions, all_margins, delay_margin};
+pub use margins::{
+    DiskMargin, GridSamples, LoopMargins, MarginOptions, MarginWorkspace, all_margins, delay_margin,
+};
 pub use num_complex::Complex64;
 pub use nyquist::{
     NyquistChecked, NyquistReport, OpenLoopPoles, nyquist, nyquist_stability, routh_hurwitz,

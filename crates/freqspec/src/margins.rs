@@ -20,7 +20,7 @@
 //! grid step whose samples are more than 2 % below the largest can be missed — raise the grid's
 //! density for very lightly damped loops).
 
-use crate::analysis::{Crossing, FrequencyGrid, Peak, golden_max, illinois};
+use crate::analysis::{Crossing, FrequencyGrid, Peak, brent_max, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability};
 use core::f64::consts::PI;
@@ -132,7 +132,8 @@ pub fn delay_margin(gain_crossover: &Crossing) -> f64 {
 }
 
 /// All margins, the peaks and stability of the loop `l` on `grid` (module docs). Allocates the
-/// result lists (an analysis, not a hot path).
+/// result lists (a thin wrapper over [`MarginWorkspace::analyze`], which reuses its storage and
+/// does not allocate once warm).
 ///
 /// # Errors
 /// [`FreqSpecError::NonFinite`] if L is NaN on the grid; [`FreqSpecError::InvalidParameter`] for
@@ -153,51 +154,185 @@ pub fn all_margins<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
     grid: &FrequencyGrid,
     options: MarginOptions,
 ) -> Result<LoopMargins> {
-    let floor = options.magnitude_floor;
-    if !(floor.is_finite() && floor >= 0.0) {
-        return Err(FreqSpecError::InvalidParameter {
-            name: "magnitude_floor",
-            value: floor,
-            requirement: "finite and >= 0",
-        });
+    let mut ws = MarginWorkspace::new();
+    ws.analyze(l, grid, options)?;
+    Ok(ws.margins)
+}
+
+/// Reusable storage of the full analysis ([`MarginWorkspace::analyze`]): the samples of L on the
+/// grid and the result lists. Once it has analysed a loop on a grid, analysing loops on grids of
+/// no more points with no more crossings allocates nothing.
+///
+/// ```
+/// use freqspec::{FrequencyGrid, MarginOptions, MarginWorkspace, ParallelPid, Series, TransferFunction};
+/// let plant = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0])?.with_delay(0.5)?;
+/// let grid = FrequencyGrid::default();
+/// let mut ws = MarginWorkspace::new();
+/// for kp in [0.8, 1.0, 1.2] {
+///     let l = Series::new(ParallelPid::new(kp, 0.45, 0.6, 0.06)?, plant.clone());
+///     let m = ws.analyze(&l, &grid, MarginOptions::default())?;
+///     assert!(m.stability.is_stable() && m.ms.magnitude > 1.0);
+/// }
+/// # Ok::<(), freqspec::FreqSpecError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct MarginWorkspace {
+    samples: GridSamples,
+    margins: LoopMargins,
+}
+
+impl Default for MarginWorkspace {
+    fn default() -> Self {
+        Self::new()
     }
-    let mut samples = sample(l, grid)?;
-    let phase_margins = gain_crossovers(l, &samples);
-    let gain_margins = phase_crossovers(l, &mut samples, floor)?;
-    let delay_margins: Vec<f64> = phase_margins.iter().map(delay_margin).collect();
-    let delay_margin = delay_margins.iter().copied().reduce(f64::min);
-    let [ms, mt, dm] = peaks(l, &samples);
-    Ok(LoopMargins {
-        gain_margins,
-        phase_margins,
-        delay_margins,
-        delay_margin,
-        ms,
-        mt,
-        disk_margin: DiskMargin::from_peak(dm),
-        stability: l.closed_loop_stability_on(grid),
-    })
+}
+
+impl MarginWorkspace {
+    /// An empty workspace (allocates on first use).
+    #[must_use]
+    pub fn new() -> Self {
+        let none = Peak {
+            omega: 0.0,
+            magnitude: 0.0,
+        };
+        Self {
+            samples: GridSamples::default(),
+            margins: LoopMargins {
+                gain_margins: Vec::new(),
+                phase_margins: Vec::new(),
+                delay_margins: Vec::new(),
+                delay_margin: None,
+                ms: none,
+                mt: none,
+                disk_margin: DiskMargin::from_peak(Peak {
+                    omega: 0.0,
+                    magnitude: 1.0,
+                }),
+                stability: Stability::Unknown,
+            },
+        }
+    }
+
+    /// Everything [`all_margins`] measures, into this workspace's storage: L is evaluated once
+    /// on the grid's points; the crossings, the peaks and — for loops checked by the Nyquist
+    /// criterion — the winding number are derived from those samples, with fresh evaluations
+    /// only to refine a crossing or a peak (Illinois, Brent) and to bisect a grid step where
+    /// arg(1 + L) turns fast (module docs, [`crate::nyquist()`]).
+    ///
+    /// # Errors
+    /// As [`all_margins`].
+    pub fn analyze<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
+        &mut self,
+        l: &L,
+        grid: &FrequencyGrid,
+        options: MarginOptions,
+    ) -> Result<&LoopMargins> {
+        let floor = options.magnitude_floor;
+        if !(floor.is_finite() && floor >= 0.0) {
+            return Err(FreqSpecError::InvalidParameter {
+                name: "magnitude_floor",
+                value: floor,
+                requirement: "finite and >= 0",
+            });
+        }
+        let m = &mut self.margins;
+        let samples = &mut self.samples;
+        sample(l, grid, samples)?;
+        m.phase_margins.clear();
+        gain_crossovers(l, &samples.items, &mut m.phase_margins);
+        m.gain_margins.clear();
+        phase_crossovers(l, &mut samples.items, floor, &mut m.gain_margins)?;
+        m.delay_margins.clear();
+        m.delay_margins
+            .extend(m.phase_margins.iter().map(delay_margin));
+        m.delay_margin = m.delay_margins.iter().copied().reduce(f64::min);
+        let [ms, mt, dm] = peaks(l, &samples.items);
+        m.ms = ms;
+        m.mt = mt;
+        m.disk_margin = DiskMargin::from_peak(dm);
+        m.stability = l.closed_loop_stability_sampled(samples);
+        Ok(&self.margins)
+    }
+
+    /// The result of the last successful [`MarginWorkspace::analyze`] (placeholder values before
+    /// the first).
+    #[must_use]
+    pub fn margins(&self) -> &LoopMargins {
+        &self.margins
+    }
 }
 
 /// |S|, |T| and |(1 − L)/(1 + L)| from L.
 #[inline]
 fn peak_quantities(l: Complex64) -> [f64; 3] {
-    let d = 1.0 + l;
-    let dn = d.norm();
-    [1.0 / dn, l.norm() / dn, (1.0 - l).norm() / dn]
+    let dn = fast_norm(1.0 + l);
+    [1.0 / dn, fast_norm(l) / dn, fast_norm(1.0 - l) / dn]
 }
 
-/// One grid sample: ln ω, L, ln|L| and (lazily) q = (φ + π)/2π.
-struct Sample {
-    u: f64,
-    l: Complex64,
-    g: f64,
-    q: Option<f64>,
+/// |z| by √(re² + im²) (no `hypot`), falling back to [`Complex64::norm`] where the square
+/// under- or overflows.
+#[inline]
+pub(crate) fn fast_norm(z: Complex64) -> f64 {
+    let s = z.norm_sqr();
+    if s.is_finite() && s > 1e-280 {
+        s.sqrt()
+    } else {
+        z.norm()
+    }
 }
 
-/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once.
-fn sample<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<Vec<Sample>> {
-    let mut out = Vec::new();
+/// One grid sample of a loop: ln ω, ω, L, |L| and (once computed) the continuous phase.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GridSample {
+    pub(crate) u: f64,
+    pub(crate) w: f64,
+    pub(crate) l: Complex64,
+    /// |L| (`fast_norm`).
+    pub(crate) mag: f64,
+    pub(crate) phase: f64,
+    pub(crate) has_phase: bool,
+    /// |S|, |T|, |(1 − L)/(1 + L)|.
+    pub(crate) peaks: [f64; 3],
+}
+
+impl GridSample {
+    /// The continuous phase of `l` here, computed once.
+    #[inline]
+    pub(crate) fn phase_of<L: FrequencyResponse + ?Sized>(&mut self, l: &L) -> f64 {
+        if !self.has_phase {
+            self.phase = l.phase(self.w);
+            self.has_phase = true;
+        }
+        self.phase
+    }
+}
+
+/// The samples of a loop L on the points of a [`FrequencyGrid`] that [`MarginWorkspace::analyze`]
+/// has taken, handed to [`ClosedLoopStability::closed_loop_stability_sampled`] so that a
+/// Nyquist check need not sample the grid again. Opaque: only this crate creates and reads it.
+#[derive(Debug, Clone, Default)]
+pub struct GridSamples {
+    pub(crate) grid: Option<FrequencyGrid>,
+    pub(crate) items: Vec<GridSample>,
+}
+
+impl GridSamples {
+    /// The grid the samples were taken on (`None` before the first analysis).
+    #[must_use]
+    pub fn grid(&self) -> Option<FrequencyGrid> {
+        self.grid
+    }
+}
+
+/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once, into `out`.
+fn sample<L: FrequencyResponse + ?Sized>(
+    l: &L,
+    grid: &FrequencyGrid,
+    out: &mut GridSamples,
+) -> Result<()> {
+    out.grid = None;
+    out.items.clear();
+    let items = &mut out.items;
     let mut push = |u: f64| -> Result<()> {
         let w = u.exp();
         let v = l.response(w);
@@ -207,17 +342,21 @@ fn sample<L: FrequencyResponse + ?Sized>(l: &L, grid: &FrequencyGrid) -> Result<
                 omega: w,
             });
         }
-        out.push(Sample {
+        items.push(GridSample {
             u,
+            w,
             l: v,
-            g: v.norm().ln(),
-            q: None,
+            mag: fast_norm(v),
+            phase: 0.0,
+            has_phase: false,
+            peaks: peak_quantities(v),
         });
         Ok(())
     };
     push(grid.omega_min().ln())?;
     grid.walk(grid.omega_min(), grid.omega_max(), |_, b| push(b))?;
-    Ok(out)
+    out.grid = Some(*grid);
+    Ok(())
 }
 
 fn crossing<L: FrequencyResponse + ?Sized>(l: &L, u: f64) -> Crossing {
@@ -231,28 +370,48 @@ fn crossing<L: FrequencyResponse + ?Sized>(l: &L, u: f64) -> Crossing {
 
 /// The gain crossovers from the samples, by the method of [`FrequencyGrid::gain_crossovers`]
 /// (sign changes of ln|L|, and pairs hidden between two samples next to a local extremum).
-fn gain_crossovers<L: FrequencyResponse + ?Sized>(l: &L, s: &[Sample]) -> Vec<Crossing> {
+fn gain_crossovers<L: FrequencyResponse + ?Sized>(
+    l: &L,
+    s: &[GridSample],
+    out: &mut Vec<Crossing>,
+) {
     let g = |u: f64| l.magnitude(u.exp()).ln();
-    let mut out = Vec::new();
+    // ln|L| of a sample, as the grid's search computes it.
+    let ln = |x: &GridSample| x.l.norm().ln();
     for i in 1..s.len() {
         let (a, b) = (&s[i - 1], &s[i]);
-        if (a.g < 0.0) != (b.g < 0.0) {
-            out.push(crossing(l, illinois(g, a.u, b.u, a.g, b.g)));
-        } else if i >= 2 {
+        let (above_a, above_b) = (a.mag >= 1.0, b.mag >= 1.0);
+        if above_a != above_b {
+            let (ga, gb) = (ln(a), ln(b));
+            if (ga < 0.0) != (gb < 0.0) {
+                out.push(crossing(l, illinois(g, a.u, b.u, ga, gb)));
+                continue;
+            }
+        }
+        if i >= 2 {
             let z = &s[i - 2];
-            let same_sign = (z.g < 0.0) == (a.g < 0.0);
-            if same_sign && a.g.abs() < z.g.abs() && a.g.abs() < b.g.abs() {
-                let sg = if a.g > 0.0 { -1.0 } else { 1.0 };
-                let (ue, ve) = golden_max(|u| sg * g(u), z.u, b.u);
-                let ge = sg * ve;
-                if ge.is_finite() && (ge < 0.0) != (a.g < 0.0) {
-                    out.push(crossing(l, illinois(g, z.u, ue, z.g, ge)));
-                    out.push(crossing(l, illinois(g, ue, b.u, ge, b.g)));
+            // |ln|L|| has a local minimum at `a` with the three samples on one side of 1.
+            let above_z = z.mag >= 1.0;
+            let extremum = if above_a {
+                a.mag < z.mag && a.mag < b.mag
+            } else {
+                a.mag > z.mag && a.mag > b.mag
+            };
+            if above_z == above_a && above_a == above_b && extremum {
+                let (gz, ga, gb) = (ln(z), ln(a), ln(b));
+                let same_sign = (gz < 0.0) == (ga < 0.0);
+                if same_sign && ga.abs() < gz.abs() && ga.abs() < gb.abs() {
+                    let sg = if ga > 0.0 { -1.0 } else { 1.0 };
+                    let (ue, ve) = golden_max(|u| sg * g(u), z.u, b.u);
+                    let ge = sg * ve;
+                    if ge.is_finite() && (ge < 0.0) != (ga < 0.0) {
+                        out.push(crossing(l, illinois(g, z.u, ue, gz, ge)));
+                        out.push(crossing(l, illinois(g, ue, b.u, ge, gb)));
+                    }
                 }
             }
         }
     }
-    out
 }
 
 /// The phase crossovers from the samples, by the method of [`FrequencyGrid::phase_crossovers`];
@@ -260,34 +419,29 @@ fn gain_crossovers<L: FrequencyResponse + ?Sized>(l: &L, s: &[Sample]) -> Vec<Cr
 /// |L| < `floor` are not listed.
 fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     l: &L,
-    s: &mut [Sample],
+    s: &mut [GridSample],
     floor: f64,
-) -> Result<Vec<Crossing>> {
+    out: &mut Vec<Crossing>,
+) -> Result<()> {
     let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
-    let mut out = Vec::new();
-    let ln_floor = if floor > 0.0 {
-        floor.ln()
-    } else {
-        f64::NEG_INFINITY
-    };
     for i in 1..s.len() {
-        if s[i - 1].g < ln_floor && s[i].g < ln_floor {
+        if s[i - 1].mag < floor && s[i].mag < floor {
             continue;
         }
         for j in [i - 1, i] {
-            if s[j].q.is_none() {
-                let v = q(s[j].u);
-                if v.is_nan() {
-                    return Err(FreqSpecError::NonFinite {
-                        quantity: "phase",
-                        omega: s[j].u.exp(),
-                    });
-                }
-                s[j].q = Some(v);
+            let v = s[j].phase_of(l);
+            if v.is_nan() {
+                return Err(FreqSpecError::NonFinite {
+                    quantity: "phase",
+                    omega: s[j].w,
+                });
             }
         }
         let (ua, ub) = (s[i - 1].u, s[i].u);
-        let (qa, qb) = (s[i - 1].q.unwrap_or(0.0), s[i].q.unwrap_or(0.0));
+        let (qa, qb) = (
+            (s[i - 1].phase + PI) / (2.0 * PI),
+            (s[i].phase + PI) / (2.0 * PI),
+        );
         let (ka, kb) = (qa.floor() as i64, qb.floor() as i64);
         if ka == kb {
             continue;
@@ -309,47 +463,43 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
             }
         }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs).
-fn peaks<L: FrequencyResponse + ?Sized>(l: &L, samples: &[Sample]) -> [Peak; 3] {
+fn peaks<L: FrequencyResponse + ?Sized>(l: &L, samples: &[GridSample]) -> [Peak; 3] {
+    let n = samples.len();
     let mut out = [Peak {
         omega: 0.0,
         magnitude: 0.0,
     }; 3];
-    let values: Vec<[f64; 3]> = samples.iter().map(|s| peak_quantities(s.l)).collect();
     for (k, peak) in out.iter_mut().enumerate() {
-        let (mut best_u, mut best) = (samples[0].u, values[0][k]);
-        for (s, v) in samples.iter().zip(&values) {
-            if v[k] > best {
-                (best_u, best) = (s.u, v[k]);
+        let mut best = (samples[0].u, samples[0].peaks[k]);
+        for s in samples {
+            if s.peaks[k] > best.1 {
+                best = (s.u, s.peaks[k]);
             }
         }
-        let threshold = best * 0.98;
-        let n = samples.len();
+        let threshold = best.1 * 0.98;
         let f = |u: f64| peak_quantities(l.response(u.exp()))[k];
-        let mut refined = (best_u, best);
+        let mut refined = best;
+        // Grid-local maxima within 2 % of the largest sample, refined by Brent's method.
+        let (mut left, mut v) = (f64::NEG_INFINITY, samples[0].peaks[k]);
         for i in 0..n {
-            let v = values[i][k];
-            let left = if i > 0 {
-                values[i - 1][k]
-            } else {
-                f64::NEG_INFINITY
-            };
             let right = if i + 1 < n {
-                values[i + 1][k]
+                samples[i + 1].peaks[k]
             } else {
                 f64::NEG_INFINITY
             };
             if v >= threshold && v >= left && v >= right {
                 let a = samples[i.saturating_sub(1)].u;
                 let b = samples[(i + 1).min(n - 1)].u;
-                let (u, m) = golden_max(f, a, b);
+                let (u, m) = brent_max(f, a, b, samples[i].u, v);
                 if m > refined.1 {
                     refined = (u, m);
                 }
             }
+            (left, v) = (v, right);
         }
         *peak = Peak {
             omega: refined.0.exp(),

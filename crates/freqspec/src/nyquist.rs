@@ -33,6 +33,7 @@
 use crate::analysis::FrequencyGrid;
 use crate::delay::{Delay, DelayedPlant};
 use crate::error::{FreqSpecError, Result};
+use crate::margins::{GridSample, GridSamples, fast_norm};
 use crate::response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, Series, Stability,
 };
@@ -249,6 +250,30 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
         })
     }
 
+    /// A sample the analysis has already taken (its phase computed here if needed, and kept).
+    fn grid_sample(&mut self, gs: &mut GridSample) -> Result<Sample> {
+        let f = 1.0 + gs.l;
+        let has_phase = gs.mag >= 1.0;
+        let phase = if has_phase { gs.phase_of(self.l) } else { 0.0 };
+        if !(f.re.is_finite() && f.im.is_finite() && phase.is_finite()) {
+            return Err(FreqSpecError::NonFinite {
+                quantity: "L (Nyquist walk)",
+                omega: gs.w,
+            });
+        }
+        let d = fast_norm(f);
+        self.min_dist = self.min_dist.min(d);
+        if d <= 1e-12 {
+            self.marginal = true;
+        }
+        Ok(Sample {
+            u: gs.u,
+            f,
+            phase,
+            has_phase,
+        })
+    }
+
     /// The change of arg(1 + L) from `a` to `b`, bisecting until each piece is resolved.
     fn increment(&mut self, a: Sample, b: Sample, depth: u32) -> Result<f64> {
         let d = (b.f / a.f).arg();
@@ -364,6 +389,29 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
         marginal: false,
     };
     let first = walker.sample(w_lo.ln())?;
+    let start = start_angle(n, first, w_lo)?;
+    // Walk the segments between the axis poles.
+    let mut total = start;
+    let mut from = first;
+    for &(w0, m) in axis.iter() {
+        let (d, last) = walker.segment(grid, from, w0 * (1.0 - GAP))?;
+        total += d;
+        let after = walker.sample((w0 * (1.0 + GAP)).ln())?;
+        let mpi = f64::from(m) * PI;
+        total += -mpi + wrap((after.f / last.f).arg() + mpi);
+        from = after;
+    }
+    let (d, last) = walker.segment(grid, from, w_hi)?;
+    total += d;
+    // Close through the right half plane (|L| < 1 beyond the grid).
+    total -= last.f.arg();
+    finish(&walker, n, total, w_lo)
+}
+
+/// The change of arg(1 + L) from its low-frequency asymptote A(0⁺) to the first grid sample
+/// (module docs), checking that the grid's lower end shows the asymptote.
+fn start_angle(n: f64, first: Sample, w_lo: f64) -> Result<f64> {
+    let unresolved = |omega, reason| Err(FreqSpecError::UnresolvedLoop { omega, reason });
     let lo_l = first.f - 1.0;
     // The asymptote's argument A(0+) and the representative of arg(1 + L(jω_lo)) next to it.
     let a0 = if n > 0.0 {
@@ -392,22 +440,18 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     if (start - a0).abs() > FRAC_PI_2 {
         return unresolved(w_lo, "1 + L is not near its low-frequency value");
     }
-    // Walk the segments between the axis poles.
-    let mut total = start - a0;
-    let mut from = first;
-    for &(w0, m) in axis.iter() {
-        let (d, last) = walker.segment(grid, from, w0 * (1.0 - GAP))?;
-        total += d;
-        let after = walker.sample((w0 * (1.0 + GAP)).ln())?;
-        let mpi = f64::from(m) * PI;
-        total += -mpi + wrap((after.f / last.f).arg() + mpi);
-        from = after;
-    }
-    let (d, last) = walker.segment(grid, from, w_hi)?;
-    total += d;
-    // Close through the right half plane (|L| < 1 beyond the grid).
-    total -= last.f.arg();
-    let z = walker.l.unstable_poles() as f64 + 0.5 * n - total / PI;
+    Ok(start - a0)
+}
+
+/// Z = P + n/2 − ΔA/π from the total change of arg(1 + L) (module docs).
+fn finish<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
+    walker: &Walker<'_, L>,
+    n: f64,
+    total: f64,
+    w_lo: f64,
+) -> Result<NyquistReport> {
+    let l = walker.l;
+    let z = l.unstable_poles() as f64 + 0.5 * n - total / PI;
     let zr = z.round();
     if walker.marginal {
         return Ok(NyquistReport {
@@ -419,7 +463,10 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
         });
     }
     if (z - zr).abs() > 0.1 || zr < 0.0 {
-        return unresolved(w_lo, "the winding number is not a non-negative integer");
+        return Err(FreqSpecError::UnresolvedLoop {
+            omega: w_lo,
+            reason: "the winding number is not a non-negative integer",
+        });
     }
     let p = l.unstable_poles();
     Ok(NyquistReport {
@@ -429,6 +476,60 @@ pub fn nyquist<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
         min_return_difference: walker.min_dist,
         marginal: false,
     })
+}
+
+/// [`nyquist()`] from the samples an analysis has already taken on `grid` (the same points as
+/// the criterion's walk): the walk reuses them and evaluates L only to bisect grid steps where
+/// arg(1 + L) turns fast. A loop with poles on the imaginary axis (other than the origin), whose
+/// walk steps around them off the grid, is handed to [`nyquist()`].
+pub(crate) fn nyquist_sampled<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
+    l: &L,
+    grid: &FrequencyGrid,
+    items: &mut [GridSample],
+) -> Result<NyquistReport> {
+    let mut axis = false;
+    l.visit_axis_poles(&mut |_, _| axis = true);
+    if axis || items.len() < 2 {
+        return nyquist(l, grid);
+    }
+    let (w_lo, w_hi) = (grid.omega_min(), grid.omega_max());
+    let top = items[items.len() - 1].l.norm();
+    if top.is_nan() || top >= 1.0 {
+        return Err(FreqSpecError::UnresolvedLoop {
+            omega: w_hi,
+            reason: "|L| >= 1 at the grid's upper end; raise omega_max",
+        });
+    }
+    let n = l.integrator_order().max(0.0);
+    let mut walker = Walker {
+        l,
+        min_dist: f64::INFINITY,
+        marginal: false,
+    };
+    let (head, rest) = items.split_at_mut(1);
+    let first = walker.grid_sample(&mut head[0])?;
+    let mut total = start_angle(n, first, w_lo)?;
+    let mut prev = first;
+    for gs in rest {
+        let s = walker.grid_sample(gs)?;
+        total += walker.increment(prev, s, MAX_DEPTH)?;
+        prev = s;
+    }
+    total -= prev.f.arg();
+    finish(&walker, n, total, w_lo)
+}
+
+/// [`nyquist_sampled`]'s verdict as a [`Stability`] ([`Stability::Unknown`] when the criterion
+/// cannot decide); without samples, [`nyquist_stability`] on the default grid.
+pub(crate) fn nyquist_stability_sampled<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
+    l: &L,
+    samples: &mut GridSamples,
+) -> Stability {
+    match samples.grid {
+        Some(grid) => nyquist_sampled(l, &grid, &mut samples.items)
+            .map_or(Stability::Unknown, |r| r.stability()),
+        None => nyquist_stability(l, &FrequencyGrid::default()),
+    }
 }
 
 /// A loop whose closed-loop stability is checked by the Nyquist criterion ([`nyquist()`]) on
@@ -473,6 +574,12 @@ impl<L: FrequencyResponse + OpenLoopPoles> ClosedLoopStability for NyquistChecke
     }
     fn closed_loop_stability_on(&self, grid: &FrequencyGrid) -> Stability {
         nyquist_stability(&self.inner, grid)
+    }
+    fn closed_loop_stability_sampled(&self, samples: &mut GridSamples) -> Stability {
+        match samples.grid {
+            Some(_) => nyquist_stability_sampled(&self.inner, samples),
+            None => self.closed_loop_stability(),
+        }
     }
 }
 
@@ -646,6 +753,10 @@ macro_rules! nyquist_checked {
             /// The Nyquist criterion on `grid` ([`nyquist_stability`]).
             fn closed_loop_stability_on(&self, grid: &FrequencyGrid) -> Stability {
                 nyquist_stability(self, grid)
+            }
+            /// The Nyquist criterion along the analysis' samples.
+            fn closed_loop_stability_sampled(&self, samples: &mut GridSamples) -> Stability {
+                nyquist_stability_sampled(self, samples)
             }
         }
     )*};

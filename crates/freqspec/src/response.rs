@@ -193,6 +193,19 @@ pub trait ClosedLoopStability {
         let _ = grid;
         self.closed_loop_stability()
     }
+
+    /// Checks the closed loop given the samples of `self` that an analysis
+    /// ([`crate::MarginWorkspace::analyze`]) has already taken on its grid: loops checked by the
+    /// Nyquist criterion wind along those samples instead of evaluating the grid again
+    /// (the same verdict as [`ClosedLoopStability::closed_loop_stability_on`] that grid). The
+    /// default calls [`ClosedLoopStability::closed_loop_stability_on`] with the samples' grid
+    /// ([`ClosedLoopStability::closed_loop_stability`] if there is none).
+    fn closed_loop_stability_sampled(&self, samples: &mut crate::GridSamples) -> Stability {
+        match samples.grid() {
+            Some(grid) => self.closed_loop_stability_on(&grid),
+            None => self.closed_loop_stability(),
+        }
+    }
 }
 
 /// Wraps a loop whose closed-loop stability this crate cannot check (any [`FrequencyResponse`]),

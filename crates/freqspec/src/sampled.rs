@@ -392,6 +392,12 @@ impl<C: FrequencyResponse + OpenLoopPoles> ClosedLoopStability for Series<Tustin
     fn closed_loop_stability_on(&self, grid: &FrequencyGrid) -> Stability {
         crate::nyquist::nyquist_stability(self, grid)
     }
+    fn closed_loop_stability_sampled(&self, samples: &mut crate::GridSamples) -> Stability {
+        match samples.grid() {
+            Some(_) => crate::nyquist::nyquist_stability_sampled(self, samples),
+            None => self.closed_loop_stability(),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -45,8 +45,22 @@ fn evaluations_do_not_allocate() {
     black_box(vec![1.0_f64; 4]);
     assert!(region.change().allocations >= 1);
 
+    // The full analysis into a warm workspace (issue 11): the delayed PID loop (Nyquist along
+    // the samples) and a rational one (Routh).
+    let mut ws = freqspec::MarginWorkspace::new();
+    let opts = freqspec::MarginOptions::default();
+    let pid = freqspec::ParallelPid::new(1.2, 0.45, 0.6, 0.06).unwrap();
+    let delayed_pid = Series::new(pid, plant.clone().with_delay(0.5).unwrap());
+    ws.analyze(&delayed_pid, &grid, opts).unwrap();
+    ws.analyze(&rational, &grid, opts).unwrap();
+
     let region = Region::new(GLOBAL);
     {
+        for _ in 0..2 {
+            let m = ws.analyze(black_box(&delayed_pid), &grid, opts).unwrap();
+            assert!(m.stability.is_stable());
+            black_box(ws.analyze(black_box(&rational), &grid, opts).unwrap());
+        }
         // Many gains, including ones with three crossovers and unstable loops.
         for (kp, ti, td) in [
             (1853.4, 1073.7, 0.0413),
