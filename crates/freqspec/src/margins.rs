@@ -376,8 +376,9 @@ fn gain_crossovers<L: FrequencyResponse + ?Sized>(
     out: &mut Vec<Crossing>,
 ) {
     let g = |u: f64| l.magnitude(u.exp()).ln();
-    // ln|L| of a sample, as the grid's search computes it.
-    let ln = |x: &GridSample| x.l.norm().ln();
+    // ln|L| of a sample as the grid's search computes it (|L| by `magnitude`, which may differ
+    // from |response| in the last bits), so that the crossings are the grid's bit for bit.
+    let ln = |x: &GridSample| l.magnitude(x.w).ln();
     for i in 1..s.len() {
         let (a, b) = (&s[i - 1], &s[i]);
         let (above_a, above_b) = (a.mag >= 1.0, b.mag >= 1.0);

@@ -277,7 +277,8 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
     /// The change of arg(1 + L) from `a` to `b`, bisecting until each piece is resolved.
     fn increment(&mut self, a: Sample, b: Sample, depth: u32) -> Result<f64> {
         let d = (b.f / a.f).arg();
-        let tail = (a.f - 1.0).norm() < 1.0 && (b.f - 1.0).norm() < 1.0;
+        // `has_phase` is |L| ≥ 1.
+        let tail = !a.has_phase && !b.has_phase;
         if tail {
             return Ok(d);
         }
@@ -510,12 +511,26 @@ pub(crate) fn nyquist_sampled<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     let first = walker.grid_sample(&mut head[0])?;
     let mut total = start_angle(n, first, w_lo)?;
     let mut prev = first;
+    // A run of steps with |L| < 1 at both ends keeps 1 + L in the right half plane, where the
+    // principal argument is continuous: its increments telescope to one difference of arguments.
+    let mut tail_from: Option<Sample> = None;
     for gs in rest {
         let s = walker.grid_sample(gs)?;
-        total += walker.increment(prev, s, MAX_DEPTH)?;
+        if !prev.has_phase && !s.has_phase {
+            tail_from.get_or_insert(prev);
+        } else {
+            if let Some(t) = tail_from.take() {
+                total += prev.f.arg() - t.f.arg();
+            }
+            total += walker.increment(prev, s, MAX_DEPTH)?;
+        }
         prev = s;
     }
-    total -= prev.f.arg();
+    // Close through the right half plane (|L| < 1 beyond the grid).
+    total -= match tail_from {
+        Some(t) => t.f.arg(),
+        None => prev.f.arg(),
+    };
     finish(&walker, n, total, w_lo)
 }
 
