@@ -215,9 +215,11 @@ struct Sample {
     u: f64,
     /// 1 + L
     f: Complex64,
-    /// continuous phase of L (computed only where |L| ≥ 1, see `has_phase`)
+    /// continuous phase of L (computed where |L| ≥ 1, see `has_phase`)
     phase: f64,
     has_phase: bool,
+    /// |L| ≥ 1
+    big: bool,
 }
 
 impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
@@ -247,13 +249,16 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
             f,
             phase,
             has_phase,
+            big: has_phase,
         })
     }
 
     /// A sample the analysis has already taken (its phase computed here if needed, and kept).
     fn grid_sample(&mut self, gs: &mut GridSample) -> Result<Sample> {
         let f = 1.0 + gs.l;
-        let has_phase = gs.mag >= 1.0;
+        let big = gs.mag >= 1.0;
+        // The phase is needed where |L| ≥ 1; elsewhere it is used if the analysis has it.
+        let has_phase = big || gs.has_phase;
         let phase = if has_phase { gs.phase_of(self.l) } else { 0.0 };
         if !(f.re.is_finite() && f.im.is_finite() && phase.is_finite()) {
             return Err(FreqSpecError::NonFinite {
@@ -271,14 +276,36 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
             f,
             phase,
             has_phase,
+            big,
         })
+    }
+
+    /// Whether [`Walker::increment`] would take the step from `a` to `b` as it is (no
+    /// bisection): both ends in the tail (|L| < 1), or arg(1 + L) turning by at most π/4 and
+    /// the phase of L by at most π/2 — tested without computing the argument
+    /// (|arg w| ≤ π/4 ⇔ Re w > 0 and |Im w| ≤ Re w, w = (1 + L_b)·conj(1 + L_a)).
+    fn resolved_step(&self, a: &Sample, b: &Sample) -> bool {
+        if !a.big && !b.big {
+            return true;
+        }
+        let r = b.f * a.f.conj();
+        if !(r.re > 0.0 && r.im.abs() <= r.re) {
+            return false;
+        }
+        let phase = |s: &Sample| {
+            if s.has_phase {
+                s.phase
+            } else {
+                self.l.phase(s.u.exp())
+            }
+        };
+        (phase(b) - phase(a)).abs() <= FRAC_PI_2
     }
 
     /// The change of arg(1 + L) from `a` to `b`, bisecting until each piece is resolved.
     fn increment(&mut self, a: Sample, b: Sample, depth: u32) -> Result<f64> {
         let d = (b.f / a.f).arg();
-        // `has_phase` is |L| ≥ 1.
-        let tail = !a.has_phase && !b.has_phase;
+        let tail = !a.big && !b.big;
         if tail {
             return Ok(d);
         }
@@ -511,26 +538,33 @@ pub(crate) fn nyquist_sampled<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     let first = walker.grid_sample(&mut head[0])?;
     let mut total = start_angle(n, first, w_lo)?;
     let mut prev = first;
-    // A run of steps with |L| < 1 at both ends keeps 1 + L in the right half plane, where the
-    // principal argument is continuous: its increments telescope to one difference of arguments.
-    let mut tail_from: Option<Sample> = None;
+    // A run of steps that need no bisection adds up their principal increments of arg(1 + L);
+    // these telescope to arg(last) − arg(first) plus 2π for each crossing of the principal
+    // branch cut (the negative real axis, where a step of at most π/4 has Re(1 + L) < 0 at both
+    // ends), so a run costs one argument at each end instead of one per step. In the tail
+    // (|L| < 1), 1 + L stays in the right half plane and never crosses the cut.
+    let mut run: Option<(Sample, i32)> = None;
+    let upper = |f: Complex64| !f.im.is_sign_negative();
     for gs in rest {
         let s = walker.grid_sample(gs)?;
-        if !prev.has_phase && !s.has_phase {
-            tail_from.get_or_insert(prev);
+        if walker.resolved_step(&prev, &s) {
+            let (_, wraps) = run.get_or_insert((prev, 0));
+            if prev.f.re + s.f.re < 0.0 && upper(prev.f) != upper(s.f) {
+                *wraps += if upper(prev.f) { 1 } else { -1 };
+            }
         } else {
-            if let Some(t) = tail_from.take() {
-                total += prev.f.arg() - t.f.arg();
+            if let Some((from, wraps)) = run.take() {
+                total += prev.f.arg() - from.f.arg() + 2.0 * PI * f64::from(wraps);
             }
             total += walker.increment(prev, s, MAX_DEPTH)?;
         }
         prev = s;
     }
+    if let Some((from, wraps)) = run {
+        total += prev.f.arg() - from.f.arg() + 2.0 * PI * f64::from(wraps);
+    }
     // Close through the right half plane (|L| < 1 beyond the grid).
-    total -= match tail_from {
-        Some(t) => t.f.arg(),
-        None => prev.f.arg(),
-    };
+    total -= prev.f.arg();
     finish(&walker, n, total, w_lo)
 }
 
@@ -818,6 +852,63 @@ mod tests {
         let r = nyquist(&l, &grid).unwrap();
         assert_eq!(r.closed_loop_unstable_poles, 0);
         assert!(r.stability().is_stable());
+    }
+
+    #[test]
+    fn walk_along_the_analysis_samples_matches_the_separate_walk() {
+        // Open-loop unstable, triple integrator (1 + L crosses the negative real axis at low
+        // frequency), conditionally unstable gains and delays.
+        let grid = FrequencyGrid::default();
+        let opts = crate::MarginOptions::default();
+        let eq32 = Series::new(controllers::ROBUST_PID_EQ32, DoubleIntegrator);
+        let mut ws = crate::MarginWorkspace::new();
+        let mut check = |l: &dyn Fn(&mut crate::MarginWorkspace) -> (Stability, Stability)| {
+            let (sampled, separate) = l(&mut ws);
+            assert_eq!(
+                sampled.is_stable(),
+                separate.is_stable(),
+                "{sampled:?} {separate:?}"
+            );
+            match (sampled.margin(), separate.margin()) {
+                (Some(a), Some(b)) => assert!((a - b).abs() <= 1e-9 * b.abs(), "{a} {b}"),
+                (a, b) => assert_eq!(a.is_some(), b.is_some()),
+            }
+            sampled
+        };
+        let run = |l: NyquistChecked<TransferFunction>| {
+            move |ws: &mut crate::MarginWorkspace| {
+                let m = ws.analyze(&l, &grid, opts).unwrap().stability;
+                (m, nyquist_stability(&l.inner, &grid))
+            }
+        };
+        let unstable_open = check(&run(NyquistChecked::new(tf(&[2.0], &[1.0, -1.0]))));
+        assert!(unstable_open.is_stable());
+        assert!(!check(&run(NyquistChecked::new(tf(&[0.5], &[1.0, -1.0])))).is_stable());
+        assert!(check(&run(NyquistChecked::new(tf(&[1.0], &[1.0, 2.0, 1.0, 0.0])))).is_stable());
+        assert!(!check(&run(NyquistChecked::new(tf(&[3.0], &[1.0, 2.0, 1.0, 0.0])))).is_stable());
+        let pid = TransferFunction::from_pid(controllers::ROBUST_PID_EQ32).unwrap();
+        let eq32_tf = pid.series(&tf(&[1.0], &[1.0, 0.0, 0.0])).unwrap();
+        assert!(check(&run(NyquistChecked::new(eq32_tf))).is_stable());
+        assert!(
+            check(&|ws| {
+                let l = NyquistChecked::new(eq32);
+                (
+                    ws.analyze(&l, &grid, opts).unwrap().stability,
+                    nyquist_stability(&eq32, &grid),
+                )
+            })
+            .is_stable()
+        );
+        for (delay, stable) in [(0.5, true), (1.13, true), (1.17, false), (3.0, false)] {
+            let l = tf(&[1.0], &[1.0, 1.0, 0.0]).with_delay(delay).unwrap();
+            let v = check(&|ws| {
+                (
+                    ws.analyze(&l, &grid, opts).unwrap().stability,
+                    nyquist_stability(&l, &grid),
+                )
+            });
+            assert_eq!(v.is_stable(), stable, "{delay}");
+        }
     }
 
     #[test]
