@@ -11,8 +11,9 @@
 //!   state-space realisation (controllable canonical form) of G, both from one matrix exponential
 //!   of [[A, B], [0, 0]]·T (scaling and squaring with a degree-18 Taylor polynomial) (Åström &
 //!   Wittenmark §2.3; C. Van Loan, IEEE TAC 23(3), 395–404, 1978). For 1/s² this is
-//!   T²(z + 1)/(2(z − 1)²) (tested). A dead time of m whole samples is z⁻ᵐ; other delays are
-//!   refused.
+//!   T²(z + 1)/(2(z − 1)²) (tested). A dead time τ = mT + δ is z⁻ᵐ times the exact
+//!   fractional-delay ZOH equivalent (modified z-transform, Åström & Wittenmark §2.3; see
+//!   [`ZohPlant::new`]).
 //!
 //! Continuous phase: a Tustin controller's phase is the continuous controller's at ω′ (ω′ is
 //! increasing in ω); the ZOH plant's phase is taken as φ_G(ω) − ωT/2 plus the principal value of
@@ -128,17 +129,21 @@ impl<C: OpenLoopPoles> OpenLoopPoles for Tustin<C> {
 }
 
 /// A rational plant (order ≤ [`MAX_ZOH_ORDER`]) behind a zero-order hold at period T, with a dead
-/// time of whole samples (module docs).
+/// time (whole samples and an exact fraction of one; module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ZohPlant {
     plant: TransferFunction,
     n: usize,
     phi: [[f64; MAX_ZOH_ORDER]; MAX_ZOH_ORDER],
     gamma: [f64; MAX_ZOH_ORDER],
+    /// Γ₁ of a fractional delay (zero without one).
+    gamma1: [f64; MAX_ZOH_ORDER],
     c: [f64; MAX_ZOH_ORDER],
     d: f64,
     period: f64,
     delay_samples: u32,
+    /// The fractional part δ ∈ [0, T) of the delay (s).
+    fraction: f64,
 }
 
 /// e^{M}, M of size k ≤ MAX_ZOH_ORDER + 1, by scaling and squaring with a Taylor polynomial.
@@ -202,11 +207,15 @@ fn expm(
 
 impl ZohPlant {
     /// `plant` (proper) behind a zero-order hold at `sample_rate_hz`, followed by a dead time of
-    /// `delay` seconds, which must be a whole number of samples (to 1e-9 relative).
+    /// `delay` seconds: τ = mT + δ, 0 ≤ δ < T (a delay within 1e-9 relative of a whole number of
+    /// samples is taken as whole). The whole samples are z⁻ᵐ; the fraction δ is exact (the
+    /// modified z-transform, Åström & Wittenmark §2.3): with the held input the state obeys
+    /// x₊ = Φx + Γ₀u_k + Γ₁u_{k−1}, Γ₀ = ∫₀^{T−δ} e^{Aσ}dσ B, Γ₁ = e^{A(T−δ)} ∫₀^δ e^{Aσ}dσ B, and
+    /// G_d(z) = z⁻ᵐ [C (zI − Φ)⁻¹ (Γ₀ + Γ₁ z⁻¹) + D z⁻¹] (D z⁰ when δ = 0).
     ///
     /// # Errors
-    /// [`FreqSpecError::InvalidParameter`] for a bad rate, a negative delay or one that is not a
-    /// whole number of samples, or a plant of order above [`MAX_ZOH_ORDER`].
+    /// [`FreqSpecError::InvalidParameter`] for a bad rate, a negative or non-finite delay, or a
+    /// plant of order above [`MAX_ZOH_ORDER`].
     ///
     /// ```
     /// use freqspec::{FrequencyResponse, TransferFunction, ZohPlant};
@@ -220,14 +229,25 @@ impl ZohPlant {
     /// ```
     pub fn new(plant: &TransferFunction, sample_rate_hz: f64, delay: f64) -> Result<Self> {
         let period = 1.0 / positive("sample_rate_hz", sample_rate_hz)?;
-        let samples = delay / period;
-        if !(delay.is_finite() && delay >= 0.0)
-            || (samples - samples.round()).abs() > 1e-9 * samples.max(1.0)
-        {
+        if !(delay.is_finite() && delay >= 0.0) {
             return Err(FreqSpecError::InvalidParameter {
                 name: "delay",
                 value: delay,
-                requirement: "finite, >= 0 and a whole number of sample periods",
+                requirement: "finite and >= 0",
+            });
+        }
+        let samples = delay / period;
+        let (whole, fraction) = if (samples - samples.round()).abs() <= 1e-9 * samples.max(1.0) {
+            (samples.round(), 0.0)
+        } else {
+            let m = samples.floor();
+            (m, delay - m * period)
+        };
+        if whole > f64::from(u32::MAX) {
+            return Err(FreqSpecError::InvalidParameter {
+                name: "delay",
+                value: delay,
+                requirement: "at most u32::MAX sample periods",
             });
         }
         let den = plant.denominator();
@@ -256,13 +276,38 @@ impl ZohPlant {
             }
             m[n - 1][n] = period;
         }
-        let e = expm(&m, n + 1);
+        let scaled = |h: f64| {
+            let mut mh = m;
+            for row in mh.iter_mut().take(n + 1) {
+                for v in row.iter_mut().take(n + 1) {
+                    *v *= h / period;
+                }
+            }
+            expm(&mh, n + 1)
+        };
         let mut phi = [[0.0; MAX_ZOH_ORDER]; MAX_ZOH_ORDER];
         let mut gamma = [0.0; MAX_ZOH_ORDER];
+        let mut gamma1 = [0.0; MAX_ZOH_ORDER];
         let mut c = [0.0; MAX_ZOH_ORDER];
+        if fraction == 0.0 {
+            let e = expm(&m, n + 1);
+            for i in 0..n {
+                phi[i][..n].copy_from_slice(&e[i][..n]);
+                gamma[i] = e[i][n];
+            }
+        } else {
+            // e^{A(T−δ)} and Γ₀ from one exponential, e^{Aδ} and ∫₀^δ from another.
+            let e1 = scaled(period - fraction);
+            let e2 = scaled(fraction);
+            for i in 0..n {
+                gamma[i] = e1[i][n];
+                for j in 0..n {
+                    phi[i][j] = (0..n).map(|l| e1[i][l] * e2[l][j]).sum();
+                }
+                gamma1[i] = (0..n).map(|l| e1[i][l] * e2[l][n]).sum();
+            }
+        }
         for i in 0..n {
-            phi[i][..n].copy_from_slice(&e[i][..n]);
-            gamma[i] = e[i][n];
             c[i] = b[n - i] - a[n - i] * b[0];
         }
         Ok(Self {
@@ -270,10 +315,12 @@ impl ZohPlant {
             n,
             phi,
             gamma,
+            gamma1,
             c,
             d: b[0],
             period,
-            delay_samples: samples.round() as u32,
+            delay_samples: whole as u32,
+            fraction,
         })
     }
 
@@ -289,7 +336,14 @@ impl ZohPlant {
         &self.plant
     }
 
-    /// C (zI − Φ)⁻¹ Γ + D at z (complex Gaussian elimination with partial pivoting, fixed size).
+    /// The dead time (s): whole samples plus the fraction.
+    #[must_use]
+    pub fn delay(&self) -> f64 {
+        f64::from(self.delay_samples) * self.period + self.fraction
+    }
+
+    /// C (zI − Φ)⁻¹ (Γ₀ + Γ₁ z⁻¹) + D z⁻ᵏ at z, k = 1 with a fractional delay and 0 without
+    /// (complex Gaussian elimination with partial pivoting, fixed size), without z⁻ᵐ.
     fn eval_z(&self, z: Complex64) -> Complex64 {
         let n = self.n;
         let mut a = [[Complex64::new(0.0, 0.0); MAX_ZOH_ORDER]; MAX_ZOH_ORDER];
@@ -299,7 +353,11 @@ impl ZohPlant {
                 a[i][j] = Complex64::new(-self.phi[i][j], 0.0);
             }
             a[i][i] += z;
-            x[i] = Complex64::new(self.gamma[i], 0.0);
+            x[i] = if self.fraction > 0.0 {
+                self.gamma[i] + self.gamma1[i] / z
+            } else {
+                Complex64::new(self.gamma[i], 0.0)
+            };
         }
         for col in 0..n {
             let p = (col..n)
@@ -327,7 +385,11 @@ impl ZohPlant {
             }
             x[col] = s / a[col][col];
         }
-        let mut y = Complex64::new(self.d, 0.0);
+        let mut y = if self.fraction > 0.0 {
+            self.d / z
+        } else {
+            Complex64::new(self.d, 0.0)
+        };
         for i in 0..n {
             y += self.c[i] * x[i];
         }
@@ -342,12 +404,13 @@ impl FrequencyResponse for ZohPlant {
         let delay = Complex64::from_polar(1.0, -theta * f64::from(self.delay_samples));
         self.eval_z(z) * delay
     }
-    /// φ_G(ω) − ωT/2 − mωT plus the principal correction (module docs).
+    /// φ_G(ω) − ωT/2 − ωδ − mωT plus the principal correction (module docs).
     fn phase(&self, omega: f64) -> f64 {
         let theta = omega * self.period;
-        let reference = self.plant.phase(omega) - 0.5 * theta;
+        let lag = 0.5 * theta + omega * self.fraction;
+        let reference = self.plant.phase(omega) - lag;
         let gd = self.eval_z(Complex64::from_polar(1.0, theta));
-        let g = self.plant.response(omega) * Complex64::from_polar(1.0, -0.5 * theta);
+        let g = self.plant.response(omega) * Complex64::from_polar(1.0, -lag);
         reference + (gd / g).arg() - theta * f64::from(self.delay_samples)
     }
 }
@@ -417,6 +480,45 @@ mod tests {
             let exact = (1.0 - p) / (z - p);
             assert!((g.response(w) - exact).norm() < 1e-12, "{w}");
         }
+    }
+
+    #[test]
+    fn fractional_delay_is_the_modified_z_transform() {
+        // a/(s + a) e^{−sτ}, τ = mT + δ: with the held input, x₊ = p x + (1 − e^{−a(T−δ)}) u_k
+        // + (e^{−a(T−δ)} − p) u_{k−1}, p = e^{−aT} (a closed form written out by hand), so
+        // G_d(z) = z^{−m} ((1 − q) z + (q − p)) / (z (z − p)), q = e^{−a(T−δ)}.
+        let (a, fs) = (3.0, 20.0);
+        let t = 1.0 / fs;
+        let tf = TransferFunction::new(&[a], &[1.0, a]).unwrap();
+        for (m, frac) in [(0u32, 0.3), (2, 0.75), (1, 0.01)] {
+            let tau = (f64::from(m) + frac) * t;
+            let g = ZohPlant::new(&tf, fs, tau).unwrap();
+            assert_relative_eq!(g.delay(), tau, max_relative = 1e-12);
+            let (p, q) = ((-a * t).exp(), (-a * (t - frac * t)).exp());
+            for w in [0.1, 1.0, 10.0, 60.0] {
+                let z = Complex64::from_polar(1.0, w * t);
+                let exact = ((1.0 - q) * z + (q - p)) / (z * (z - p)) * z.powi(-(m as i32));
+                assert!((g.response(w) - exact).norm() < 1e-12, "{m} {frac} {w}");
+                // The continuous phase is a representative of the argument and near the
+                // continuous plant's with the delay and half a sample more.
+                let ph = g.phase(w);
+                assert!(
+                    ((ph - exact.arg()) / (2.0 * PI)).fract().abs() < 1e-9
+                        || (1.0 - ((ph - exact.arg()) / (2.0 * PI)).fract().abs()) < 1e-9
+                );
+                // (Well below the Nyquist frequency 62.8 rad/s.)
+                if w <= 10.0 {
+                    let approx = tf.phase(w) - w * (tau + 0.5 * t);
+                    assert!((ph - approx).abs() < 0.05, "{ph} {approx}");
+                }
+            }
+        }
+        // A whole number of samples (to rounding) keeps the whole-sample form.
+        let g = ZohPlant::new(&tf, fs, 0.15).unwrap();
+        let p = (-a * t).exp();
+        let z = Complex64::from_polar(1.0, 2.0 * t);
+        let exact = (1.0 - p) / (z - p) * z.powi(-3);
+        assert!((g.response(2.0) - exact).norm() < 1e-12);
     }
 
     #[test]
@@ -517,8 +619,10 @@ mod tests {
     fn bad_sampling_input() {
         let g = TransferFunction::new(&[1.0], &[1.0, 1.0]).unwrap();
         assert!(ZohPlant::new(&g, 0.0, 0.0).is_err());
-        assert!(ZohPlant::new(&g, 100.0, 0.015).is_err());
         assert!(ZohPlant::new(&g, 100.0, -0.01).is_err());
+        assert!(ZohPlant::new(&g, 100.0, f64::INFINITY).is_err());
+        assert!(ZohPlant::new(&g, f64::NAN, 0.0).is_err());
+        assert!(ZohPlant::new(&g, -5.0, 0.0).is_err());
         assert!(ZohPlant::new(&g, 100.0, 0.03).is_ok());
         assert!(Tustin::new(ROBUST_PID_EQ32, f64::NAN).is_err());
     }
