@@ -577,20 +577,94 @@ impl LoopSpec {
         &self,
         l: &L,
     ) -> Result<SpecReport> {
-        let crossings = self.grid.gain_crossovers(l)?;
+        self.evaluate_on(l, &self.grid, None)
+    }
+
+    /// Evaluates a loop as implemented at `sample_rate_hz` — e.g. `Series<`[`crate::Tustin`]`<C>,
+    /// `[`crate::ZohPlant`]`>` built at that rate, whose response is L(e^{jωT}) — on the spec's
+    /// grid cut at the Nyquist frequency π·fs ([`crate::nyquist_grid`]): the crossings, the
+    /// cost band and the suprema (d) (over [ωt, π fs]) and (e) stay below it, and the closed
+    /// loop is checked by the Nyquist criterion on the unit circle. Allocation-free.
+    ///
+    /// # Errors
+    /// [`FreqSpecError::InvalidParameter`] for a rate that is not finite and > 0, for ωt or ωs
+    /// not below the Nyquist frequency, and for a gain crossover whose flat-phase band reaches
+    /// beyond it (`gain_crossover`); [`FreqSpecError::InvalidRange`] when the grid's lower end is
+    /// not below the Nyquist frequency; otherwise as [`LoopSpec::evaluate`].
+    ///
+    /// ```
+    /// use freqspec::{LoopSpec, ROBUST_PID_EQ32, TransferFunction, Tustin, ZohPlant, Series};
+    /// let fs = 1000.0;
+    /// let plant = TransferFunction::new(&[1.0], &[1.0, 0.0, 0.0])?; // 1/s²
+    /// let l = Series::new(Tustin::new(ROBUST_PID_EQ32, fs)?, ZohPlant::new(&plant, fs, 0.0)?);
+    /// let r = LoopSpec::paper().evaluate_sampled(&l, fs)?;
+    /// assert!((r.phase_margin_deg - 52.71).abs() < 0.01); // 54.90° continuous
+    /// assert!(r.stability.is_stable());
+    /// assert!(LoopSpec::paper().evaluate_sampled(&l, 100.0).is_err()); // ωt = 350 > π·100
+    /// # Ok::<(), freqspec::FreqSpecError>(())
+    /// ```
+    pub fn evaluate_sampled<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
+        &self,
+        l: &L,
+        sample_rate_hz: f64,
+    ) -> Result<SpecReport> {
+        let nyquist = PI * positive("sample_rate_hz", sample_rate_hz)?;
+        for (name, value) in [("omega_t", self.omega_t), ("omega_s", self.omega_s)] {
+            if value >= nyquist {
+                return Err(FreqSpecError::InvalidParameter {
+                    name,
+                    value,
+                    requirement: "below the Nyquist frequency pi * sample_rate_hz",
+                });
+            }
+        }
+        let grid = FrequencyGrid::new(
+            self.grid.omega_min(),
+            nyquist,
+            self.grid.points_per_decade(),
+        )?;
+        self.evaluate_on(l, &grid, Some(nyquist))
+    }
+
+    /// The general evaluation on `grid`; `nyquist` (sampled loops) caps sup |T| and the cost
+    /// band at the Nyquist frequency.
+    fn evaluate_on<L: FrequencyResponse + ClosedLoopStability + ?Sized>(
+        &self,
+        l: &L,
+        grid: &FrequencyGrid,
+        nyquist: Option<f64>,
+    ) -> Result<SpecReport> {
+        let crossings = grid.gain_crossovers(l)?;
         let worst = crossings
             .worst_phase_margin()
             .ok_or(FreqSpecError::NoGainCrossover {
-                omega_min: self.grid.omega_min(),
-                omega_max: self.grid.omega_max(),
+                omega_min: grid.omega_min(),
+                omega_max: grid.omega_max(),
             })?;
         let all = crossings.as_slice();
         let lowest = all[0].omega;
         let highest = all[all.len() - 1].omega;
         let [a, b] = self.band(worst.omega);
+        let t_peak = match nyquist {
+            None => grid.sup_complementary_sensitivity(l, self.omega_t)?,
+            Some(w_n) => {
+                if b > w_n {
+                    return Err(FreqSpecError::InvalidParameter {
+                        name: "gain_crossover",
+                        value: worst.omega,
+                        requirement: "with its flat-phase band below the Nyquist frequency",
+                    });
+                }
+                grid.sup(
+                    self.omega_t,
+                    w_n,
+                    |w| complementary_sensitivity(l, w).norm(),
+                    "|T|",
+                )?
+            }
+        };
         let cost = flat_phase_cost(l, a, b, self.derived.target)?;
-        let t_peak = self.grid.sup_complementary_sensitivity(l, self.omega_t)?;
-        let s_peak = self.grid.sup_sensitivity(l, self.omega_s)?;
+        let s_peak = grid.sup_sensitivity(l, self.omega_s)?;
         let t_at = to_db(complementary_sensitivity(l, self.omega_t).norm());
         let s_at = to_db(sensitivity(l, self.omega_s).norm());
         let report = self.report(Measured {
@@ -606,7 +680,7 @@ impl LoopSpec {
             t_max_omega: t_peak.omega,
             s_max_db: s_peak.db(),
             s_max_omega: s_peak.omega,
-            stability: l.closed_loop_stability_on(&self.grid),
+            stability: l.closed_loop_stability_on(grid),
         });
         report.check_finite()
     }
