@@ -23,7 +23,7 @@
 use crate::analysis::{Crossing, FrequencyGrid, Peak, brent_max, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability};
-use core::f64::consts::PI;
+use core::f64::consts::{FRAC_PI_2, PI};
 use num_complex::Complex64;
 
 /// Options of [`all_margins`].
@@ -293,6 +293,8 @@ pub(crate) struct GridSample {
     pub(crate) has_phase: bool,
     /// |S|, |T|, |(1 − L)/(1 + L)|.
     pub(crate) peaks: [f64; 3],
+    /// `phase` was derived from the neighbours' (see `fill_phases`), not evaluated.
+    pub(crate) derived: bool,
 }
 
 impl GridSample {
@@ -304,6 +306,16 @@ impl GridSample {
             self.has_phase = true;
         }
         self.phase
+    }
+
+    /// The phase evaluated (replacing a derived one).
+    #[inline]
+    fn exact_phase<L: FrequencyResponse + ?Sized>(&mut self, l: &L) -> f64 {
+        if self.derived {
+            self.has_phase = false;
+            self.derived = false;
+        }
+        self.phase_of(l)
     }
 }
 
@@ -350,6 +362,7 @@ fn sample<L: FrequencyResponse + ?Sized>(
             phase: 0.0,
             has_phase: false,
             peaks: peak_quantities(v),
+            derived: false,
         });
         Ok(())
     };
@@ -425,6 +438,22 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     out: &mut Vec<Crossing>,
 ) -> Result<()> {
     let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
+    fill_phases(l, s, floor);
+    let level = |x: &GridSample| (x.phase + PI) / (2.0 * PI);
+    // A derived phase is evaluated wherever its pair of steps holds a crossing level (by the
+    // evaluated ends or by the derived middle) or it lies within 1e-7 of a level (it differs
+    // from the evaluated phase by rounding, and by the error of the roots a rational factor's
+    // phase is computed from), so that the search below sees evaluated phases at every crossing.
+    for m in 1..s.len().saturating_sub(1) {
+        if s[m].derived {
+            let (a, b, c) = (level(&s[m - 1]), level(&s[m]), level(&s[m + 1]));
+            let (ka, kb, kc) = (a.floor() as i64, b.floor() as i64, c.floor() as i64);
+            if ka != kc || ka != kb || (b - b.round()).abs() < 1e-7 {
+                s[m].exact_phase(l);
+            }
+        }
+    }
+    let near = |x: &GridSample| x.derived && (level(x) - level(x).round()).abs() < 1e-7;
     for i in 1..s.len() {
         if s[i - 1].mag < floor && s[i].mag < floor {
             continue;
@@ -438,11 +467,21 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
                 });
             }
         }
+        let (ka, kb) = (level(&s[i - 1]).floor(), level(&s[i]).floor());
+        if ka.to_bits() == kb.to_bits() && !near(&s[i - 1]) && !near(&s[i]) {
+            continue;
+        }
+        // A crossing (or possibly one): refine from evaluated phases, as the grid's search.
+        for j in [i - 1, i] {
+            if s[j].exact_phase(l).is_nan() {
+                return Err(FreqSpecError::NonFinite {
+                    quantity: "phase",
+                    omega: s[j].w,
+                });
+            }
+        }
         let (ua, ub) = (s[i - 1].u, s[i].u);
-        let (qa, qb) = (
-            (s[i - 1].phase + PI) / (2.0 * PI),
-            (s[i].phase + PI) / (2.0 * PI),
-        );
+        let (qa, qb) = (level(&s[i - 1]), level(&s[i]));
         let (ka, kb) = (qa.floor() as i64, qb.floor() as i64);
         if ka == kb {
             continue;
@@ -465,6 +504,44 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
         }
     }
     Ok(())
+}
+
+/// The continuous phase at every sample a phase-crossover search needs (next to a step where
+/// |L| ≥ `floor`), evaluating it at every other sample only: where the evaluated phases at
+/// samples k and k + 2 differ by at most π/2 and L turns by less than π/2 in each of the two
+/// steps (Re(L_{k+1}·conj L_k) > 0 and Re(L_{k+2}·conj L_{k+1}) > 0), the phase at k + 1 is
+/// φ_k + arg(L_{k+1}·conj L_k) — exact unless the phase turns a full circle forward and back
+/// within the two steps (the grid's own assumption, one step finer). Samples next to a crossing
+/// get their phase evaluated before refinement (`phase_crossovers`). Evaluation failures are
+/// left to the callers' checks.
+fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor: f64) {
+    let n = s.len();
+    let step_needed = |s: &[GridSample], i: usize| !(s[i].mag < floor && s[i + 1].mag < floor);
+    let needed = |s: &[GridSample], k: usize| {
+        (k > 0 && step_needed(s, k - 1)) || (k + 1 < n && step_needed(s, k))
+    };
+    let mut k = 0;
+    while k < n {
+        if !needed(s, k) {
+            k += 1;
+            continue;
+        }
+        s[k].phase_of(l);
+        if k + 2 < n && !s[k + 1].has_phase && needed(s, k + 1) && needed(s, k + 2) {
+            let (a, b) = (s[k].phase, s[k + 2].phase_of(l));
+            let r1 = s[k + 1].l * s[k].l.conj();
+            let r2 = s[k + 2].l * s[k + 1].l.conj();
+            if r1.re > 0.0 && r2.re > 0.0 && (b - a).abs() <= FRAC_PI_2 {
+                let m = &mut s[k + 1];
+                m.phase = a + r1.arg();
+                m.has_phase = true;
+                m.derived = true;
+            }
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
 }
 
 /// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs).
@@ -581,6 +658,53 @@ mod tests {
             );
             assert!(!m.phase_margins.is_empty());
         }
+    }
+
+    #[test]
+    fn derived_phases_are_the_evaluated_ones() {
+        // Every other sample's phase is derived from its neighbours' (fill_phases): it equals
+        // the evaluated phase, on loops with lags, resonances, integrators and delays.
+        let pid = crate::ParallelPid::new(1.2, 0.45, 0.6, 0.06).unwrap();
+        // Simple poles and zeros: the evaluated phase (a sum over the roots) is then accurate to
+        // rounding. (With a multiple root, e.g. (s + 1)³, the computed roots carry an error
+        // ~ε^(1/3) that shows in the evaluated phase as ~1e-8 rad, while the derived phase
+        // follows the response.)
+        let plants = [
+            TransferFunction::new(&[6.0], &[1.0, 6.0, 11.0, 6.0]).unwrap(),
+            TransferFunction::new(&[4.0], &[1.0, 0.1, 4.0]).unwrap(),
+            TransferFunction::new(&[3.0, 0.5, 4.0], &[1.0, 0.2, 3.0, 0.1, 0.0]).unwrap(),
+        ];
+        let mut ws = MarginWorkspace::new();
+        let mut derived = 0;
+        for g in plants {
+            for delay in [0.0, 0.05, 0.5, 2.0] {
+                let l = crate::NyquistChecked::new(crate::Series::new(
+                    pid,
+                    g.clone().with_delay(delay).unwrap(),
+                ));
+                for floor in [0.0, 1e-4] {
+                    ws.analyze(
+                        &l,
+                        &FrequencyGrid::default(),
+                        MarginOptions {
+                            magnitude_floor: floor,
+                        },
+                    )
+                    .unwrap();
+                    for x in ws.samples.items.iter().filter(|x| x.derived) {
+                        let exact = l.phase(x.w);
+                        assert!(
+                            (x.phase - exact).abs() <= 1e-11 * exact.abs().max(1.0),
+                            "{} {} {exact}",
+                            x.w,
+                            x.phase
+                        );
+                        derived += 1;
+                    }
+                }
+            }
+        }
+        assert!(derived > 1000, "{derived}");
     }
 
     #[test]
