@@ -207,15 +207,12 @@ fn expm(
 
 impl ZohPlant {
     /// `plant` (proper) behind a zero-order hold at `sample_rate_hz`, followed by a dead time of
-    /// `delay` seconds: τ = mT + δ, 0 ≤ δ < T (a delay within 1e-9 relative of a whole number of
-    /// samples is taken as whole). The whole samples are z⁻ᵐ; the fraction δ is exact (the
-    /// modified z-transform, Åström & Wittenmark §2.3): with the held input the state obeys
-    /// x₊ = Φx + Γ₀u_k + Γ₁u_{k−1}, Γ₀ = ∫₀^{T−δ} e^{Aσ}dσ B, Γ₁ = e^{A(T−δ)} ∫₀^δ e^{Aσ}dσ B, and
-    /// G_d(z) = z⁻ᵐ [C (zI − Φ)⁻¹ (Γ₀ + Γ₁ z⁻¹) + D z⁻¹] (D z⁰ when δ = 0).
+    /// `delay` seconds, which must be a whole number of samples (to 1e-9 relative); for any
+    /// delay see [`ZohPlant::with_fractional_delay`].
     ///
     /// # Errors
-    /// [`FreqSpecError::InvalidParameter`] for a bad rate, a negative or non-finite delay, or a
-    /// plant of order above [`MAX_ZOH_ORDER`].
+    /// [`FreqSpecError::InvalidParameter`] for a bad rate, a negative delay or one that is not a
+    /// whole number of samples, or a plant of order above [`MAX_ZOH_ORDER`].
     ///
     /// ```
     /// use freqspec::{FrequencyResponse, TransferFunction, ZohPlant};
@@ -228,6 +225,49 @@ impl ZohPlant {
     /// # Ok::<(), freqspec::FreqSpecError>(())
     /// ```
     pub fn new(plant: &TransferFunction, sample_rate_hz: f64, delay: f64) -> Result<Self> {
+        let period = 1.0 / positive("sample_rate_hz", sample_rate_hz)?;
+        let samples = delay / period;
+        if !(delay.is_finite() && delay >= 0.0)
+            || (samples - samples.round()).abs() > 1e-9 * samples.max(1.0)
+        {
+            return Err(FreqSpecError::InvalidParameter {
+                name: "delay",
+                value: delay,
+                requirement: "finite, >= 0 and a whole number of sample periods",
+            });
+        }
+        Self::with_fractional_delay(plant, sample_rate_hz, delay)
+    }
+
+    /// `plant` (proper) behind a zero-order hold at `sample_rate_hz`, followed by a dead time of
+    /// `delay` seconds: τ = mT + δ, 0 ≤ δ < T (a delay within 1e-9 relative of a whole number of
+    /// samples is taken as whole). The whole samples are z⁻ᵐ; the fraction δ is exact (the
+    /// modified z-transform, Åström & Wittenmark §2.3): with the held input the state obeys
+    /// x₊ = Φx + Γ₀u_k + Γ₁u_{k−1}, Γ₀ = ∫₀^{T−δ} e^{Aσ}dσ B, Γ₁ = e^{A(T−δ)} ∫₀^δ e^{Aσ}dσ B, and
+    /// G_d(z) = z⁻ᵐ [C (zI − Φ)⁻¹ (Γ₀ + Γ₁ z⁻¹) + D z⁻¹] (D z⁰ when δ = 0).
+    ///
+    /// # Errors
+    /// [`FreqSpecError::InvalidParameter`] for a bad rate, a negative or non-finite delay, or a
+    /// plant of order above [`MAX_ZOH_ORDER`].
+    ///
+    /// ```
+    /// use freqspec::{FrequencyResponse, TransferFunction, ZohPlant};
+    /// // 1/(s + 1) with a dead time of 1.5 samples at 100 Hz.
+    /// let g = TransferFunction::new(&[1.0], &[1.0, 1.0])?;
+    /// let d = ZohPlant::with_fractional_delay(&g, 100.0, 0.015)?;
+    /// assert!((d.delay() - 0.015).abs() < 1e-15);
+    /// assert!(ZohPlant::new(&g, 100.0, 0.015).is_err()); // `new` takes whole samples only
+    /// // Below the Nyquist frequency its phase is near the plant's with the delay and the
+    /// // hold's half sample.
+    /// let w = 2.0;
+    /// assert!((d.phase(w) - (g.phase(w) - w * (0.015 + 0.005))).abs() < 1e-3);
+    /// # Ok::<(), freqspec::FreqSpecError>(())
+    /// ```
+    pub fn with_fractional_delay(
+        plant: &TransferFunction,
+        sample_rate_hz: f64,
+        delay: f64,
+    ) -> Result<Self> {
         let period = 1.0 / positive("sample_rate_hz", sample_rate_hz)?;
         if !(delay.is_finite() && delay >= 0.0) {
             return Err(FreqSpecError::InvalidParameter {
@@ -492,7 +532,7 @@ mod tests {
         let tf = TransferFunction::new(&[a], &[1.0, a]).unwrap();
         for (m, frac) in [(0u32, 0.3), (2, 0.75), (1, 0.01)] {
             let tau = (f64::from(m) + frac) * t;
-            let g = ZohPlant::new(&tf, fs, tau).unwrap();
+            let g = ZohPlant::with_fractional_delay(&tf, fs, tau).unwrap();
             assert_relative_eq!(g.delay(), tau, max_relative = 1e-12);
             let (p, q) = ((-a * t).exp(), (-a * (t - frac * t)).exp());
             for w in [0.1, 1.0, 10.0, 60.0] {
@@ -514,7 +554,7 @@ mod tests {
             }
         }
         // A whole number of samples (to rounding) keeps the whole-sample form.
-        let g = ZohPlant::new(&tf, fs, 0.15).unwrap();
+        let g = ZohPlant::with_fractional_delay(&tf, fs, 0.15).unwrap();
         let p = (-a * t).exp();
         let z = Complex64::from_polar(1.0, 2.0 * t);
         let exact = (1.0 - p) / (z - p) * z.powi(-3);
@@ -619,8 +659,13 @@ mod tests {
     fn bad_sampling_input() {
         let g = TransferFunction::new(&[1.0], &[1.0, 1.0]).unwrap();
         assert!(ZohPlant::new(&g, 0.0, 0.0).is_err());
+        assert!(ZohPlant::new(&g, 100.0, 0.015).is_err());
         assert!(ZohPlant::new(&g, 100.0, -0.01).is_err());
         assert!(ZohPlant::new(&g, 100.0, f64::INFINITY).is_err());
+        assert!(ZohPlant::with_fractional_delay(&g, 100.0, 0.015).is_ok());
+        assert!(ZohPlant::with_fractional_delay(&g, 100.0, -0.01).is_err());
+        assert!(ZohPlant::with_fractional_delay(&g, 100.0, f64::NAN).is_err());
+        assert!(ZohPlant::with_fractional_delay(&g, 0.0, 0.01).is_err());
         assert!(ZohPlant::new(&g, f64::NAN, 0.0).is_err());
         assert!(ZohPlant::new(&g, -5.0, 0.0).is_err());
         assert!(ZohPlant::new(&g, 100.0, 0.03).is_ok());
