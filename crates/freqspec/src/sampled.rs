@@ -13,7 +13,7 @@
 //!   Wittenmark §2.3; C. Van Loan, IEEE TAC 23(3), 395–404, 1978). For 1/s² this is
 //!   T²(z + 1)/(2(z − 1)²) (tested). A dead time τ = mT + δ is z⁻ᵐ times the exact
 //!   fractional-delay ZOH equivalent (modified z-transform, Åström & Wittenmark §2.3; see
-//!   [`ZohPlant::new`]).
+//!   [`ZohPlant::with_fractional_delay`]; [`ZohPlant::new`] takes whole samples only).
 //!
 //! Continuous phase: a Tustin controller's phase is the continuous controller's at ω′ (ω′ is
 //! increasing in ω); the ZOH plant's phase is taken as φ_G(ω) − ωT/2 plus the principal value of
