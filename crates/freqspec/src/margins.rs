@@ -9,16 +9,20 @@
 //! disk margin α = 1/‖(S − T)/2‖∞, eqs. 8–11). These are the field's peak sensitivities; the
 //! paper's specs (d) and (e) ([`crate::LoopSpec`]) are half-line suprema and keep their names.
 //!
-//! Method: L is sampled once on the grid's points; the crossings are found from the samples by
-//! the method of [`crate::analysis`] (the same crossings, bit for bit, tested) but without a
-//! capacity (a delayed
-//! loop has infinitely many phase crossovers: those where |L| stays below
+//! Method ([`MarginWorkspace::analyze`]; [`all_margins`] wraps it): L is sampled once on the
+//! grid's points, and everything is derived from those samples. The crossings are found by the
+//! method of [`crate::analysis`] (the same crossings, bit for bit, tested) but without a
+//! capacity (a delayed loop has infinitely many phase crossovers: those where |L| stays below
 //! [`MarginOptions::magnitude_floor`] over a grid step are not listed — their gain margins are
-//! larger than 1/floor). The peaks are taken from one sampling of the grid: every grid-local
-//! maximum within 2 % of the largest sample is refined by golden-section search in ln ω (so the
-//! many near-equal ripples of a delayed loop's tail are not each refined; a peak narrower than a
-//! grid step whose samples are more than 2 % below the largest can be missed — raise the grid's
-//! density for very lightly damped loops).
+//! larger than 1/floor); the continuous phase is evaluated at every other sample and derived at
+//! the others from the neighbours' where both steps turn by less than π/2 (`fill_phases`), and
+//! evaluated wherever a crossing level is near. The peaks are taken from the same samples:
+//! every grid-local maximum within 2 % of the largest sample is refined by Brent's method in
+//! ln ω (so the many near-equal ripples of a delayed loop's tail are not each refined; a peak
+//! narrower than a grid step whose samples are more than 2 % below the largest can be missed —
+//! raise the grid's density for very lightly damped loops). Loops checked by the Nyquist
+//! criterion wind along the same samples
+//! ([`ClosedLoopStability::closed_loop_stability_sampled`], [`crate::nyquist()`]).
 
 use crate::analysis::{Crossing, FrequencyGrid, Peak, brent_max, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
