@@ -7,8 +7,12 @@
 
 use std::alloc::System;
 
-use delta_pid::controllers::{ROBUST_PID_EQ32, StandardPid};
+use delta_pid::control::AdrcReference;
+use delta_pid::controllers::{
+    FractionalPid, LinearAdrc, OustaloupBand, ROBUST_PID_EQ32, StandardPid,
+};
 use delta_pid::freqspec::LoopSpec;
+use delta_pid::simulation::JointController;
 use delta_pid::tuning::{
     Aggregate, BEST_KNOWN, NUM_CONSTRAINTS, Tracking, TrackingScenario, TuningObjective,
 };
@@ -60,8 +64,38 @@ fn main() {
         (0, 0),
         "the tracking objective allocated"
     );
+
+    // Issue 12: the FOPID's and the ADRC's tracking cost (surrogate and full simulations)
+    // allocates nothing either. (Their constraints come from freqspec's general analysis, whose
+    // grids allocate; the PID's closed form does not.)
+    let joint = [
+        JointController::Fopid {
+            gains: FractionalPid::new(1500.0, 400.0, 60.0, 0.9, 1.1, 0.004).expect("valid"),
+            band: OustaloupBand::DELTA_1KHZ,
+        },
+        JointController::Adrc {
+            design: LinearAdrc::new(178.332, 24.4074, 1.0).expect("valid"),
+            reference: AdrcReference::Derivatives,
+        },
+        JointController::Adrc {
+            design: LinearAdrc::new(40.0, 200.0, 1.0).expect("valid"),
+            reference: AdrcReference::Position,
+        },
+    ];
+    let region = Region::new(GLOBAL);
+    for c in &joint {
+        std::hint::black_box(objective.joint_tracking_cost(c));
+        std::hint::black_box(full.joint_tracking_cost(c));
+    }
+    let change = region.change();
+    assert_eq!(
+        (change.allocations, change.reallocations),
+        (0, 0),
+        "the FOPID/ADRC tracking cost allocated"
+    );
     println!(
-        "tracking_no_allocation: 0 allocations in {} evaluations",
-        3 * controllers.len()
+        "tracking_no_allocation: 0 allocations in {} evaluations and {} FOPID/ADRC costs",
+        3 * controllers.len(),
+        2 * joint.len()
     );
 }

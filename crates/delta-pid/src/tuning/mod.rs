@@ -121,7 +121,8 @@ pub use generic::{
     TuningReport, unanalysable,
 };
 pub use parameterisations::{
-    AdrcBandwidths, AdrcLoop, FopidGains, FopidLoop, adrc_flat_phase, fopid_flat_phase,
+    AdrcBandwidths, AdrcLoop, FopidGains, FopidLoop, JointAdrc, JointFopid, adrc_flat_phase,
+    fopid_flat_phase,
 };
 pub use polish::{Polished, polish};
 pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE_VIOLATION};

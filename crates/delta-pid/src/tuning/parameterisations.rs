@@ -8,16 +8,19 @@
 //! * [`FopidGains`]: x = (Kp, Ki, Kd, λ, μ), Tf by the rule of eq. 23 written for the parallel
 //!   form, Tf = min(Kp/Ki, Kd/Kp)/10 (λ = μ = 1 is then [`Eq23Pid`](super::Eq23Pid)'s PID
 //!   exactly), decoded into [`FractionalPid`] (Podlubny 1999; tuned by flat phase as Monje et al.
-//!   2008 do). Its loop is not rational: **until `freqspec` has a Nyquist criterion every FOPID
-//!   report has [`Stability::Unknown`](crate::freqspec::Stability), which violates the stability
-//!   constraint**, so [`fopid_flat_phase`] ranks FOPIDs by the other constraints and the cost but
-//!   never returns a feasible one. When the Nyquist check lands as the
-//!   `ClosedLoopStability` of `Series<FractionalPid, DoubleIntegrator>`, this objective becomes
-//!   feasible-capable unchanged.
+//!   2008 do). Its loop is not rational: its closed-loop stability is decided by `freqspec`'s
+//!   Nyquist criterion (the `ClosedLoopStability` of `Series<FractionalPid, DoubleIntegrator>`);
+//!   a loop on which it reaches no verdict reports
+//!   [`Stability::Unknown`](crate::freqspec::Stability), which violates the stability constraint.
+//! * [`JointFopid`] and [`JointAdrc`]: the same variables decoded into a
+//!   [`JointController`] (with the FOPID's Oustaloup band, the ADRC's reference terms), the
+//!   controller type of the [`Tracking`](super::Tracking) objective for these laws.
 
 use crate::Error;
-use crate::controllers::{FractionalPid, LinearAdrc};
+use crate::control::AdrcReference;
+use crate::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
 use crate::freqspec::{DoubleIntegrator, LoopSpec, Series};
+use crate::simulation::JointController;
 use crate::tuning::generic::{GeneralFlatPhase, Parameterisation};
 use crate::tuning::problem::SearchScale;
 
@@ -272,8 +275,122 @@ pub fn adrc_flat_phase(spec: LoopSpec) -> GeneralFlatPhase<fn(&LinearAdrc) -> Ad
     GeneralFlatPhase::new(spec, adrc_loop as fn(&LinearAdrc) -> AdrcLoop)
 }
 
-/// Eq. 24 under `spec` for FOPIDs (module docs: not feasible-capable until the Nyquist check).
+/// Eq. 24 under `spec` for FOPIDs (stability by the Nyquist criterion, module docs).
 #[must_use]
 pub fn fopid_flat_phase(spec: LoopSpec) -> GeneralFlatPhase<fn(&FractionalPid) -> FopidLoop> {
     GeneralFlatPhase::new(spec, fopid_loop as fn(&FractionalPid) -> FopidLoop)
+}
+
+/// The FOPID as a [`JointController`](crate::simulation::JointController) for the
+/// [`Tracking`](super::Tracking) objective: [`FopidGains`]' variables, realised in the 1 kHz
+/// loop by Oustaloup's approximation over `band` and Tustin (issue 12).
+///
+/// ```
+/// use delta_pid::controllers::OustaloupBand;
+/// use delta_pid::simulation::JointController;
+/// use delta_pid::tuning::{FopidGains, JointFopid, Parameterisation};
+/// let p = JointFopid::new(FopidGains::default(), OustaloupBand::DELTA_1KHZ);
+/// let c = p.decode(&[426f64.ln(), 1370f64.ln(), 61.7f64.ln(), 1.0, 1.0])?;
+/// assert!(matches!(c, JointController::Fopid { .. }));
+/// # Ok::<(), delta_pid::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointFopid {
+    gains: FopidGains,
+    band: OustaloupBand,
+}
+
+impl JointFopid {
+    /// The box `gains`, realised over `band`.
+    #[must_use]
+    pub fn new(gains: FopidGains, band: OustaloupBand) -> Self {
+        Self { gains, band }
+    }
+
+    /// The realisation band.
+    #[must_use]
+    pub fn band(&self) -> OustaloupBand {
+        self.band
+    }
+}
+
+impl Default for JointFopid {
+    /// [`FopidGains::default`] over [`OustaloupBand::DELTA_1KHZ`].
+    fn default() -> Self {
+        Self::new(FopidGains::default(), OustaloupBand::DELTA_1KHZ)
+    }
+}
+
+impl Parameterisation for JointFopid {
+    type Controller = JointController;
+
+    fn bounds(&self) -> &[(f64, f64)] {
+        self.gains.bounds()
+    }
+
+    fn scales(&self) -> &[SearchScale] {
+        self.gains.scales()
+    }
+
+    fn decode(&self, x: &[f64]) -> Result<JointController, Error> {
+        Ok(JointController::Fopid {
+            gains: self.gains.decode(x)?,
+            band: self.band,
+        })
+    }
+}
+
+/// The linear ADRC as a [`JointController`](crate::simulation::JointController) for the
+/// [`Tracking`](super::Tracking) objective: [`AdrcBandwidths`]' variables (ωc, ωo) with the
+/// reference terms `reference` ([`AdrcReference`]; issue 12).
+///
+/// ```
+/// use delta_pid::control::AdrcReference;
+/// use delta_pid::simulation::JointController;
+/// use delta_pid::tuning::{AdrcBandwidths, JointAdrc, Parameterisation};
+/// let p = JointAdrc::new(AdrcBandwidths::default(), AdrcReference::Derivatives);
+/// let c = p.decode(&[40f64.ln(), 200f64.ln()])?;
+/// assert!(matches!(c, JointController::Adrc { reference: AdrcReference::Derivatives, .. }));
+/// # Ok::<(), delta_pid::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAdrc {
+    bandwidths: AdrcBandwidths,
+    reference: AdrcReference,
+}
+
+impl JointAdrc {
+    /// The box `bandwidths`, with the law's reference terms `reference`.
+    #[must_use]
+    pub fn new(bandwidths: AdrcBandwidths, reference: AdrcReference) -> Self {
+        Self {
+            bandwidths,
+            reference,
+        }
+    }
+
+    /// The reference terms.
+    #[must_use]
+    pub fn reference(&self) -> AdrcReference {
+        self.reference
+    }
+}
+
+impl Parameterisation for JointAdrc {
+    type Controller = JointController;
+
+    fn bounds(&self) -> &[(f64, f64)] {
+        self.bandwidths.bounds()
+    }
+
+    fn scales(&self) -> &[SearchScale] {
+        self.bandwidths.scales()
+    }
+
+    fn decode(&self, x: &[f64]) -> Result<JointController, Error> {
+        Ok(JointController::Adrc {
+            design: self.bandwidths.decode(x)?,
+            reference: self.reference,
+        })
+    }
 }

@@ -46,16 +46,21 @@ use core::fmt;
 use core::str::FromStr;
 
 use crate::Error;
-use crate::control::{DiscretePid, FeedForward, JointPids};
-use crate::controllers::StandardPid;
-use crate::freqspec::{LoopSpec, SpecReport};
-use crate::nalgebra::Matrix3;
-use crate::simulation::{Scenario, TrackingMetrics};
+use crate::control::{
+    DiscreteAdrc, DiscreteFractionalPid, DiscretePid, FeedForward, JointAdrcs, JointFractionalPids,
+    JointLaw, JointMeasurement, JointPids, JointReference,
+};
+use crate::controllers::{ParallelPid, StandardPid};
+use crate::freqspec::{DoubleIntegrator, LoopSpec, Series, SpecReport};
+use crate::nalgebra::{Matrix3, SVector};
+use crate::simulation::{Controller, JointController, Scenario, SimulationResult, TrackingMetrics};
 use crate::swarm_opt::{AnyAlgorithm, MultiProblem};
 use crate::tuning::config::{TuningOutcome, tune_problem};
 use crate::tuning::generic::{
-    Eq23Pid, FlatPhase, Parameterisation, TuningObjective, TuningProblem, TuningReport,
+    Eq23Pid, FlatPhase, GeneralFlatPhase, Parameterisation, TuningObjective, TuningProblem,
+    TuningReport,
 };
+use crate::tuning::parameterisations::{adrc_flat_phase, fopid_flat_phase};
 use crate::tuning::problem::UNANALYSABLE_VIOLATION;
 
 /// One simulated set-up of the [`Tracking`] objective.
@@ -217,6 +222,8 @@ struct LinearSurrogate {
     period: f64,
     /// θd per tick (rad).
     theta: Vec<[f64; 3]>,
+    /// θ̇d and θ̈d per tick (rad/s, rad/s²), for the laws that use them (FOPID, ADRC).
+    rates: Vec<([f64; 3], [f64; 3])>,
     /// J(θd) per tick (m/rad).
     jacobian: Vec<Matrix3<f64>>,
 }
@@ -239,13 +246,16 @@ impl LinearSurrogate {
         let points = scenario.reference().points();
         let mut theta = Vec::with_capacity(points.len());
         let mut jacobian = Vec::with_capacity(points.len());
+        let mut rates = Vec::with_capacity(points.len());
         for p in points {
             theta.push([p.theta[0], p.theta[1], p.theta[2]]);
+            rates.push((p.theta_dot.into(), p.theta_ddot.into()));
             jacobian.push(geometry.jacobian(&p.theta).ok()?);
         }
         Some(Self {
             period: scenario.timing().control_period(),
             theta,
+            rates,
             jacobian,
         })
     }
@@ -253,9 +263,8 @@ impl LinearSurrogate {
     /// The quadratic mean of the x, y, z RMS errors (mm) of `controller` on the linear model, or
     /// `None` if the discrete PID cannot be built, fails, or a joint error leaves the surrogate's
     /// domain ([`SURROGATE_MAX_ERROR`]). No allocation.
-    fn rms_position(&self, controller: &StandardPid) -> Option<f64> {
+    fn rms_position(&self, pid: DiscretePid) -> Option<f64> {
         let h = self.period;
-        let pid = DiscretePid::new(*controller, h).ok()?;
         let mut pids = [pid, pid, pid];
         // At rest at θd(0), as the simulator starts (PAPER-NOTES point 17).
         let mut q = self.theta[0];
@@ -286,6 +295,117 @@ impl LinearSurrogate {
         let rms = sum.map(|s| (s / n).sqrt() * 1e3);
         Some(((rms[0] * rms[0] + rms[1] * rms[1] + rms[2] * rms[2]) / 3.0).sqrt())
     }
+
+    /// [`LinearSurrogate::rms_position`] for any joint law (FOPID, ADRC, or a PID through
+    /// [`JointLaw`]): each tick the law sees the exact state (θ, θ̇) and the reference (θd, θ̇d,
+    /// θ̈d), and its limited output u is realised whole, as in the computed-torque loop without a
+    /// torque limit. `None` as there, or for a non-finite u. No allocation.
+    fn rms_law<L: JointLaw<3>>(&self, mut law: L) -> Option<f64> {
+        let h = self.period;
+        law.reset();
+        let mut q = self.theta[0];
+        let mut dq = [0.0; 3];
+        let mut sum = [0.0; 3];
+        let last = self.theta.len() - 1;
+        for (k, ((qd, jac), (vd, ad))) in self
+            .theta
+            .iter()
+            .zip(&self.jacobian)
+            .zip(&self.rates)
+            .enumerate()
+        {
+            let e = [qd[0] - q[0], qd[1] - q[1], qd[2] - q[2]];
+            if !e.iter().all(|v| v.abs() <= SURROGATE_MAX_ERROR) {
+                return None;
+            }
+            for (i, s) in sum.iter_mut().enumerate() {
+                let x = jac[(i, 0)] * e[0] + jac[(i, 1)] * e[1] + jac[(i, 2)] * e[2];
+                *s += x * x;
+            }
+            if k == last {
+                break;
+            }
+            let measured = JointMeasurement {
+                position: SVector::from(q),
+                velocity: SVector::from(dq),
+            };
+            let reference = JointReference {
+                position: SVector::from(*qd),
+                velocity: SVector::from(*vd),
+                acceleration: SVector::from(*ad),
+            };
+            let proposal = law.propose(&measured, &reference);
+            let u = law.limit(&proposal);
+            if !u.iter().all(|v| v.is_finite()) {
+                return None;
+            }
+            law.commit(proposal, &u);
+            for j in 0..3 {
+                q[j] += h * dq[j] + 0.5 * h * h * u[j];
+                dq[j] += h * u[j];
+            }
+        }
+        let n = self.theta.len() as f64;
+        let rms = sum.map(|s| (s / n).sqrt() * 1e3);
+        Some(((rms[0] * rms[0] + rms[1] * rms[1] + rms[2] * rms[2]) / 3.0).sqrt())
+    }
+}
+
+/// A controller the [`Tracking`] objective simulates: the paper's [`StandardPid`] (its own path,
+/// unchanged) or any [`JointController`] (PID, FOPID, ADRC).
+trait Simulated {
+    /// Its cost on the linear surrogate, `None` where the surrogate does not answer.
+    fn surrogate(&self, s: &LinearSurrogate) -> Option<f64>;
+    /// The full simulation: the outer error if the law cannot be discretised, the inner one if
+    /// the run stops early.
+    fn run(&self, scenario: &Scenario) -> Result<Result<SimulationResult, Error>, Error>;
+}
+
+impl Simulated for StandardPid {
+    fn surrogate(&self, s: &LinearSurrogate) -> Option<f64> {
+        s.rms_position(DiscretePid::new(*self, s.period).ok()?)
+    }
+
+    fn run(&self, scenario: &Scenario) -> Result<Result<SimulationResult, Error>, Error> {
+        let pid = DiscretePid::new(*self, scenario.timing().control_period())?;
+        Ok(scenario.run_with(JointPids::uniform(pid)))
+    }
+}
+
+impl Simulated for JointController {
+    fn surrogate(&self, s: &LinearSurrogate) -> Option<f64> {
+        let h = s.period;
+        match *self {
+            Self::Pid(c) => s.rms_position(DiscretePid::new(c.gains(), h).ok()?),
+            Self::Fopid { gains, band } => s.rms_law(JointFractionalPids::<3>::uniform(
+                DiscreteFractionalPid::new(gains, band, h).ok()?,
+            )),
+            Self::Adrc { design, reference } => s.rms_law(JointAdrcs::<3>::uniform(
+                DiscreteAdrc::new(design, h).ok()?.with_reference(reference),
+            )),
+        }
+    }
+
+    fn run(&self, scenario: &Scenario) -> Result<Result<SimulationResult, Error>, Error> {
+        // What `Scenario::run_joint_controller` runs, with its two kinds of error apart.
+        let t = scenario.timing().control_period();
+        Ok(match *self {
+            Self::Pid(c) => {
+                scenario.run_with(JointPids::<3>::uniform(DiscretePid::new(c.gains(), t)?))
+            }
+            Self::Fopid { gains, band } => scenario.run_with(JointFractionalPids::<3>::uniform(
+                DiscreteFractionalPid::new(gains, band, t)?,
+            )),
+            Self::Adrc { design, reference } => scenario.run_with(JointAdrcs::<3>::uniform(
+                DiscreteAdrc::new(design, t)?.with_reference(reference),
+            )),
+        })
+    }
+}
+
+/// The loop of a parallel-form PID with 1/s², for the general analysis.
+fn parallel_loop(c: &ParallelPid) -> Series<ParallelPid, DoubleIntegrator> {
+    Series::new(*c, DoubleIntegrator)
 }
 
 /// One scenario of a [`Tracking`] objective, prepared once.
@@ -426,31 +546,43 @@ impl Tracking {
         self.aggregate
     }
 
+    /// The number of constraints g ≤ 0 (those of [`FlatPhase`]), whichever controller type the
+    /// objective is used with.
+    #[must_use]
+    pub fn num_constraints(&self) -> usize {
+        self.flat.num_constraints()
+    }
+
     /// The scenarios' labels, in order.
     pub fn labels(&self) -> impl Iterator<Item = &str> {
         self.cases.iter().map(|c| c.label.as_str())
-    }
-
-    /// The full nonlinear simulation of `controller` in one scenario.
-    fn simulate(case: &Case, controller: &StandardPid) -> Result<TrackingMetrics, Error> {
-        let pid = DiscretePid::new(*controller, case.scenario.timing().control_period())?;
-        Ok(case.scenario.run_with(JointPids::uniform(pid))?.metrics)
     }
 
     /// The aggregated tracking cost of `controller` as the search sees it (surrogate where it
     /// applies and is enabled), +∞ for a failing simulation. No allocation.
     #[must_use]
     pub fn tracking_cost(&self, controller: &StandardPid) -> f64 {
+        self.cost_of(controller)
+    }
+
+    /// [`Tracking::tracking_cost`] for any [`JointController`] (PID, FOPID, ADRC; issue 12):
+    /// the FOPID's and the ADRC's discrete laws on the surrogate (where it applies) or in the
+    /// full simulation. No allocation.
+    #[must_use]
+    pub fn joint_tracking_cost(&self, controller: &JointController) -> f64 {
+        self.cost_of(controller)
+    }
+
+    fn cost_of<C: Simulated>(&self, controller: &C) -> f64 {
         self.aggregate.combine(self.cases.iter().map(|case| {
             let fast = match (&case.surrogate, self.use_surrogate) {
-                (Some(s), true) => s.rms_position(controller),
+                (Some(s), true) => controller.surrogate(s),
                 _ => None,
             };
             // Outside the surrogate's domain, or without one: the full simulation.
-            let value = fast.or_else(|| {
-                Self::simulate(case, controller)
-                    .ok()
-                    .map(|m| rms_position(&m))
+            let value = fast.or_else(|| match controller.run(&case.scenario) {
+                Ok(Ok(r)) => Some(rms_position(&r.metrics)),
+                _ => None,
             });
             match value {
                 Some(v) if v.is_finite() => v,
@@ -463,33 +595,55 @@ impl Tracking {
     /// tracking cost is +∞ for an infeasible (not simulated) or failing candidate.
     fn both(&self, controller: &StandardPid, g: &mut [f64]) -> (f64, f64) {
         let j = self.flat.evaluate(controller, g);
+        self.gated(j, g, controller)
+    }
+
+    fn gated<C: Simulated>(&self, j: f64, g: &[f64], controller: &C) -> (f64, f64) {
         if !j.is_finite() || g.iter().any(|&v| v > 0.0) {
             return (j, f64::INFINITY);
         }
-        (j, self.tracking_cost(controller))
-    }
-}
-
-impl TuningObjective<StandardPid> for Tracking {
-    type Report = TrackingReport;
-
-    fn num_constraints(&self) -> usize {
-        self.flat.num_constraints()
+        (j, self.cost_of(controller))
     }
 
-    fn evaluate(&self, controller: &StandardPid, g: &mut [f64]) -> f64 {
-        self.both(controller, g).1
+    /// J and the constraints (a)–(e) of a [`JointController`]'s loop with 1/s²: the closed form
+    /// of [`FlatPhase`] for a standard-form PID, `freqspec`'s general analysis otherwise (the
+    /// FOPID's stability by Nyquist, the ADRC's by Routh–Hurwitz; that analysis allocates).
+    fn joint_flat_phase(&self, controller: &JointController, g: &mut [f64]) -> f64 {
+        let spec = *self.flat.spec();
+        match controller {
+            JointController::Pid(Controller::Standard(c)) => self.flat.evaluate(c, g),
+            JointController::Pid(c) => {
+                GeneralFlatPhase::new(spec, parallel_loop).evaluate(&c.gains(), g)
+            }
+            JointController::Fopid { gains, .. } => fopid_flat_phase(spec).evaluate(gains, g),
+            JointController::Adrc { design, .. } => adrc_flat_phase(spec).evaluate(design, g),
+        }
     }
 
-    fn report(&self, controller: &StandardPid) -> Result<TrackingReport, Error> {
-        let spec = self.flat.report(controller)?;
+    fn joint_spec_report(&self, controller: &JointController) -> Result<SpecReport, Error> {
+        let spec = *self.flat.spec();
+        match controller {
+            JointController::Pid(Controller::Standard(c)) => self.flat.report(c),
+            JointController::Pid(c) => {
+                GeneralFlatPhase::new(spec, parallel_loop).report(&c.gains())
+            }
+            JointController::Fopid { gains, .. } => fopid_flat_phase(spec).report(gains),
+            JointController::Adrc { design, .. } => adrc_flat_phase(spec).report(design),
+        }
+    }
+
+    /// The full report of `controller` with its spec report `spec`.
+    fn report_of<C: Simulated>(
+        &self,
+        spec: SpecReport,
+        controller: &C,
+    ) -> Result<TrackingReport, Error> {
         let scenarios = self
             .cases
             .iter()
             .map(|case| {
-                let pid = DiscretePid::new(*controller, case.scenario.timing().control_period())?;
                 // A run that stops early is an outcome of this controller, reported as such.
-                Ok(match case.scenario.run_with(JointPids::uniform(pid)) {
+                Ok(match controller.run(&case.scenario)? {
                     Ok(r) => {
                         let m = r.metrics;
                         ScenarioTracking {
@@ -518,6 +672,66 @@ impl TuningObjective<StandardPid> for Tracking {
             aggregate: self.aggregate,
             scenarios,
         })
+    }
+}
+
+impl TuningObjective<StandardPid> for Tracking {
+    type Report = TrackingReport;
+
+    fn num_constraints(&self) -> usize {
+        self.flat.num_constraints()
+    }
+
+    fn evaluate(&self, controller: &StandardPid, g: &mut [f64]) -> f64 {
+        self.both(controller, g).1
+    }
+
+    fn report(&self, controller: &StandardPid) -> Result<TrackingReport, Error> {
+        let spec = self.flat.report(controller)?;
+        self.report_of(spec, controller)
+    }
+}
+
+/// The tracking objective for the laws beyond the PID (issue 12): the FOPID and the ADRC (and
+/// the PID) as [`JointController`]s, decoded by [`JointFopid`](super::JointFopid) or
+/// [`JointAdrc`](super::JointAdrc). The constraints are specs (a)–(e) of the controller's loop
+/// with 1/s² (general analysis: the FOPID's closed-loop stability by the Nyquist criterion, the
+/// ADRC's by Routh–Hurwitz); the cost is [`Tracking::joint_tracking_cost`]. For
+/// `JointController::Pid(Controller::Standard(c))` both are [`FlatPhase`]'s and
+/// [`Tracking::tracking_cost`]'s of `c`, bit for bit.
+///
+/// ```
+/// use delta_pid::control::AdrcReference;
+/// use delta_pid::controllers::LinearAdrc;
+/// use delta_pid::freqspec::LoopSpec;
+/// use delta_pid::simulation::JointController;
+/// use delta_pid::tuning::{Aggregate, NUM_CONSTRAINTS, Tracking, TrackingScenario, TuningObjective};
+/// let objective = Tracking::new(LoopSpec::paper(), &[TrackingScenario::Nominal], Aggregate::Mean)?;
+/// let adrc = JointController::Adrc {
+///     design: LinearAdrc::new(178.332, 24.4074, 1.0)?,
+///     reference: AdrcReference::Derivatives,
+/// };
+/// let mut g = [0.0; NUM_CONSTRAINTS];
+/// let cost = objective.evaluate(&adrc, &mut g);
+/// // Feasible (specs (a)-(e) hold) and, with the reference derivatives, tracking to microns.
+/// assert!(g.iter().all(|&v| v <= 0.0) && cost < 0.01);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+impl TuningObjective<JointController> for Tracking {
+    type Report = TrackingReport;
+
+    fn num_constraints(&self) -> usize {
+        self.flat.num_constraints()
+    }
+
+    fn evaluate(&self, controller: &JointController, g: &mut [f64]) -> f64 {
+        let j = self.joint_flat_phase(controller, g);
+        self.gated(j, g, controller).1
+    }
+
+    fn report(&self, controller: &JointController) -> Result<TrackingReport, Error> {
+        let spec = self.joint_spec_report(controller)?;
+        self.report_of(spec, controller)
     }
 }
 
