@@ -208,3 +208,204 @@ fn simulate_and_tune_the_adrc() {
     assert!(v["cost"].as_f64().unwrap() < 0.0906, "{v}");
     assert!(v["wc"].is_number() && v["wo"].is_number());
 }
+
+/// `tune --controller fopid|adrc --objective tracking` (issue 12): the family's own keys, the
+/// tracking objective's value and the full simulation's RMS per scenario; a small budget.
+#[test]
+fn tune_the_fopid_and_the_adrc_for_tracking() {
+    let small = [
+        "--generations",
+        "3",
+        "--population",
+        "10",
+        "--restarts",
+        "1",
+    ];
+    let mut args = vec![
+        "tune",
+        "--controller",
+        "fopid",
+        "--objective",
+        "tracking",
+        "--seed",
+        "3",
+        "--json",
+    ];
+    args.extend(small);
+    let v = json(&args);
+    assert_eq!(v["controller"], "fopid");
+    for k in ["kp", "ki", "kd", "lambda", "mu", "tf", "cost"] {
+        assert!(v[k].is_number(), "{k}: {v}");
+    }
+    assert!(v.get("ti").is_none() && v.get("wc").is_none());
+    assert_eq!(v["objective"]["name"], "tracking");
+    let value = v["objective"]["value"].as_f64().unwrap();
+    let rms: Vec<f64> = v["rms_position_mm"]["nominal"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    // The objective is the quadratic mean of the nominal x, y, z RMS.
+    let q = ((rms[0] * rms[0] + rms[1] * rms[1] + rms[2] * rms[2]) / 3.0).sqrt();
+    assert!((value - q).abs() <= 1e-12 * q, "{value} {q}");
+    assert_eq!(v["restarts"], 1);
+
+    let mut args = vec![
+        "tune",
+        "--controller",
+        "adrc",
+        "--objective",
+        "tracking",
+        "--adrc-reference",
+        "derivatives",
+        "--scenarios",
+        "nominal,load=0.3",
+        "--json",
+    ];
+    args.extend(small);
+    let v = json(&args);
+    assert_eq!(v["controller"], "adrc");
+    for k in ["wc", "wo", "b0"] {
+        assert!(v[k].is_number(), "{k}: {v}");
+    }
+    assert!(v.get("kp").is_none() && v.get("lambda").is_none());
+    assert_eq!(v["adrc_reference"], "derivatives");
+    assert!(v["rms_position_mm"]["load=0.3"].is_array());
+}
+
+#[test]
+fn more_bad_input_exits_2_naming_the_parameter() {
+    let fopid = [
+        "simulate",
+        "--controller",
+        "fopid",
+        "--kp",
+        "1500",
+        "--ki",
+        "400",
+        "--kd",
+        "60",
+        "--tf",
+        "0.004",
+    ];
+    let with = |extra: &[&'static str]| {
+        let mut v: Vec<&str> = fopid.to_vec();
+        v.extend_from_slice(extra);
+        v
+    };
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        // Orders outside (0, 2), or not numbers.
+        (with(&["--lambda", "2.5", "--mu", "1"]), "--lambda"),
+        (with(&["--lambda", "-0.5", "--mu", "1"]), "--lambda"),
+        (with(&["--lambda", "0.9", "--mu", "2"]), "--mu"),
+        (with(&["--lambda", "nan", "--mu", "1"]), "--lambda"),
+        // Oustaloup bands: reversed, not positive, not two numbers, no crossover inside.
+        (
+            with(&[
+                "--lambda",
+                "0.9",
+                "--mu",
+                "1.1",
+                "--oustaloup-band",
+                "100,1",
+            ]),
+            "--oustaloup-band",
+        ),
+        (
+            with(&[
+                "--lambda",
+                "0.9",
+                "--mu",
+                "1.1",
+                "--oustaloup-band",
+                "0,100",
+            ]),
+            "--oustaloup-band",
+        ),
+        (
+            with(&[
+                "--lambda",
+                "0.9",
+                "--mu",
+                "1.1",
+                "--oustaloup-band",
+                "1,10,100",
+            ]),
+            "--oustaloup-band",
+        ),
+        (
+            with(&[
+                "--lambda",
+                "0.9",
+                "--mu",
+                "1.1",
+                "--oustaloup-band",
+                "0.01,10",
+            ]),
+            "--oustaloup-band",
+        ),
+        // Non-positive bandwidths.
+        (
+            vec![
+                "simulate",
+                "--controller",
+                "adrc",
+                "--wc",
+                "40",
+                "--wo",
+                "0",
+            ],
+            "--wo",
+        ),
+        (
+            vec![
+                "simulate",
+                "--controller",
+                "adrc",
+                "--wc",
+                "40",
+                "--wo",
+                "200",
+                "--b0",
+                "-1",
+            ],
+            "--b0",
+        ),
+        (
+            vec!["freq", "--controller", "adrc", "--wc", "inf", "--wo", "200"],
+            "--wc",
+        ),
+        // Tuning flags that do not belong together.
+        (
+            vec![
+                "tune",
+                "--controller",
+                "fopid",
+                "--adrc-reference",
+                "derivatives",
+            ],
+            "--adrc-reference",
+        ),
+        (
+            vec!["tune", "--controller", "adrc", "--scenarios", "nominal"],
+            "--scenarios",
+        ),
+        (
+            vec![
+                "tune",
+                "--controller",
+                "fopid",
+                "--objective",
+                "tracking",
+                "--scenarios",
+                "load=-1",
+            ],
+            "load",
+        ),
+    ];
+    for (args, flag) in &cases {
+        let line = assert_bad_output(&run(args), &format!("{args:?}"));
+        assert!(line.contains(flag), "{args:?}: {line}");
+    }
+}

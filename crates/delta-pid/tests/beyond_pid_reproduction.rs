@@ -52,3 +52,71 @@ fn comparison_rows_and_what_they_say() {
     assert!(rows[6].verified && rows[6].report.feasible());
     assert!(rows[6].report.cost < best_pid.report.cost);
 }
+
+/// The tracking-tuned rows (issue 12), on a small budget: each is feasible under specs (a)–(e),
+/// carries its objective value from the full simulation, its frequency response and its error
+/// curves; the PID and the FOPID tuned for tracking track the nominal trajectory better than
+/// Eq. 32 and the flat-phase FOPID. `BEYOND_PID_GENERATIONS` / `BEYOND_PID_RESTARTS` (default 10 / 2)
+/// set the budget; the numbers of `docs/beyond-pid.md` are `reproduce`'s (50 / 4).
+#[test]
+fn tracking_tuned_rows() {
+    use delta_pid::reproduction::beyond_pid::{TrackingTuning, beyond_pid_study};
+    let env = |k: &str, d: usize| {
+        std::env::var(k)
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(d)
+    };
+    let generations = env("BEYOND_PID_GENERATIONS", 10);
+    let restarts = env("BEYOND_PID_RESTARTS", 2);
+    let algorithm: AnyAlgorithm = PsoDe::default().into();
+    let started = std::time::Instant::now();
+    let rows = beyond_pid_study(
+        &LoopSpec::paper(),
+        algorithm,
+        1,
+        generations,
+        Some(TrackingTuning {
+            seed: 0,
+            generations,
+            restarts,
+            pid: None,
+        }),
+    )
+    .unwrap();
+    println!(
+        "{} rows in {:.1} s",
+        rows.len(),
+        started.elapsed().as_secs_f64()
+    );
+    assert_eq!(rows.len(), 11);
+    let rms = |r: &delta_pid::reproduction::beyond_pid::BeyondPidRow| {
+        let [x, y, z] = r.nominal_rms_mm;
+        ((x * x + y * y + z * z) / 3.0).sqrt()
+    };
+    for r in &rows {
+        println!(
+            "{}: {:?} J {:.6} feasible {} nominal {:?} VI {:?} load {:?} objective {:?}",
+            r.label,
+            r.parameters,
+            r.report.cost,
+            r.report.feasible(),
+            r.nominal_rms_mm,
+            r.robustness_rms_mm,
+            r.heavy_load_rms_mm,
+            r.tracking_rms_mm
+        );
+        assert!(r.frequency.len() > 200 && r.error_mm.iter().all(|e| e.len() == 1201));
+    }
+    for r in &rows[7..] {
+        assert_eq!(r.tuned_by, "tracking");
+        assert!(r.report.feasible() && r.verified, "{}", r.label);
+        let objective = r.tracking_rms_mm.unwrap();
+        approx::assert_relative_eq!(objective, rms(r), max_relative = 1e-12);
+    }
+    // Tracking-tuned beats flat-phase-tuned for the PID and the FOPID (nominal). Not asserted
+    // for the ADRC: on this small budget its tracking runs land far from the flat-phase
+    // optimum's (ωo < ωc) region, which tracks better (measured: 22.8 vs 2.4 mm, r only).
+    assert!(rms(&rows[7]) < rms(&rows[0]));
+    assert!(rms(&rows[10]) < rms(&rows[6]));
+}

@@ -470,3 +470,123 @@ fn unreachable_family<T>() -> Result<T, CliError> {
         "--controller pid is tuned by the PID path".into(),
     ))
 }
+
+/// `tune --controller fopid|adrc --objective tracking`: the tracking objective of the PID
+/// (`--scenarios`, `--aggregate`, `--restarts`) over the default box of `JointFopid` (FOPID,
+/// Oustaloup band [`OustaloupBand::DELTA_1KHZ`]) or `JointAdrc` (ADRC, `--adrc-reference`),
+/// under the config's specs (a)–(e); every reported RMS from the full nonlinear simulation.
+pub(crate) fn tune_tracking(
+    args: &crate::commands::tune::TuneArgs,
+    file: &crate::config::Config,
+    algorithm: AnyAlgorithm,
+) -> Output {
+    use crate::commands::tune::{
+        DEFAULT_RESTARTS, history_json, rms_by_scenario, tracking_objective,
+    };
+    use delta_pid::tuning::{JointAdrc, JointFopid, TrackingScenario, tune_best_of};
+
+    let scenarios = args
+        .scenarios
+        .clone()
+        .map_or_else(|| vec![TrackingScenario::Nominal], |s| s.0);
+    let aggregate = args.aggregate.unwrap_or_default();
+    let objective = tracking_objective(file, &scenarios, aggregate)?;
+    let generations = file.tuning()?.generation_budget();
+    let restarts = args.restarts.unwrap_or(DEFAULT_RESTARTS) as usize;
+    let reference = match args.adrc_reference.unwrap_or_default() {
+        ReferenceChoice::Position => AdrcReference::Position,
+        ReferenceChoice::Derivatives => AdrcReference::Derivatives,
+    };
+    let outcome = match args.family.family {
+        Family::Pid => return unreachable_family(),
+        Family::Fopid => tune_best_of(
+            &TuningProblem::with(JointFopid::default(), objective),
+            algorithm,
+            args.seed,
+            generations,
+            restarts,
+        ),
+        Family::Adrc => tune_best_of(
+            &TuningProblem::with(
+                JointAdrc::new(AdrcBandwidths::default(), reference),
+                objective,
+            ),
+            algorithm,
+            args.seed,
+            generations,
+            restarts,
+        ),
+    }
+    .map_err(CliError::failed)?;
+    let (params, header, name) = match outcome.gains {
+        JointController::Fopid { gains, .. } => {
+            (fopid_params(&gains).to_vec(), fopid_header(&gains), "fopid")
+        }
+        JointController::Adrc { design, .. } => {
+            (adrc_params(&design).to_vec(), adrc_header(&design), "adrc")
+        }
+        _ => return unreachable_family(),
+    };
+    let tracking = &outcome.report;
+    let r = &tracking.spec;
+    let feasible = outcome.feasible && r.feasible();
+    if args.json {
+        let mut v = json_with(r, &params, name);
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("algorithm".into(), json!(outcome.algorithm.key()));
+            obj.insert("seed".into(), json!(outcome.seed));
+            obj.insert("population".into(), json!(algorithm.population()));
+            obj.insert("generations".into(), json!(outcome.generations));
+            obj.insert("feasible".into(), json!(feasible));
+            obj.insert("evaluations".into(), json!(outcome.evaluations));
+            obj.insert("history".into(), json!(history_json(&outcome.history)));
+            obj.insert(
+                "objective".into(),
+                json!({"name": "tracking", "value": tracking.cost, "aggregate": aggregate.name()}),
+            );
+            obj.insert("rms_position_mm".into(), rms_by_scenario(tracking));
+            let failures: serde_json::Map<String, Value> = tracking
+                .scenarios
+                .iter()
+                .filter_map(|s| s.failure.as_ref().map(|f| (s.label.clone(), json!(f))))
+                .collect();
+            if !failures.is_empty() {
+                obj.insert("failures".into(), Value::Object(failures));
+            }
+            obj.insert("restarts".into(), json!(restarts));
+            if name == "adrc" {
+                let key = match reference {
+                    AdrcReference::Derivatives => "derivatives",
+                    _ => "position",
+                };
+                obj.insert("adrc_reference".into(), json!(key));
+            }
+        }
+        return Ok(format!("{v}\n"));
+    }
+    let mut out = format!(
+        "{} with {} generations, seed {}, best of {restarts} runs: {} evaluations\n\
+         objective: tracking, {} RMS Cartesian error over {} = {:.4} mm\n",
+        outcome.algorithm.key(),
+        outcome.generations,
+        outcome.seed,
+        outcome.evaluations,
+        aggregate.name(),
+        scenarios
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", "),
+        tracking.cost,
+    );
+    out.push_str(&table_with(r, &file.spec, &header));
+    out.push_str("scenario                 RMS x (mm)  RMS y (mm)  RMS z (mm)   RMS (mm)\n");
+    for s in &tracking.scenarios {
+        let [x, y, z] = s.rms_position_mm;
+        out.push_str(&format!(
+            "{:<22} {x:>11.4} {y:>11.4} {z:>11.4} {:>10.4}\n",
+            s.label, s.rms_mm
+        ));
+    }
+    Ok(out)
+}

@@ -67,9 +67,13 @@ pub(crate) struct TuneArgs {
     #[command(flatten)]
     pub(crate) config: ConfigArg,
     /// `--controller pid|fopid|adrc` (fopid and adrc: the default boxes of the library's
-    /// `FopidGains` and `AdrcBandwidths`, the flat-phase objective under the config's specs).
+    /// `FopidGains` and `AdrcBandwidths`, either objective under the config's specs).
     #[command(flatten)]
     pub(crate) family: FamilyArg,
+    /// `--controller adrc --objective tracking`: the reference terms of the ADRC law, position
+    /// (Gao 2003) or derivatives (adds kd r' + r'') (default: position).
+    #[arg(long, value_enum)]
+    pub(crate) adrc_reference: Option<controller_choice::ReferenceChoice>,
 }
 
 /// The default `--restarts` of the tracking objective.
@@ -148,7 +152,7 @@ pub(crate) fn rms_by_scenario(report: &TrackingReport) -> serde_json::Value {
 }
 
 /// The `history` of `tune --json`: one object per generation.
-fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Value> {
+pub(crate) fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Value> {
     history
         .iter()
         .map(|h| {
@@ -204,15 +208,25 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
     }
+    if args.adrc_reference.is_some()
+        && !(args.family.family == Family::Adrc && args.objective == ObjectiveChoice::Tracking)
+    {
+        return Err(CliError::Usage(
+            "--adrc-reference needs --controller adrc --objective tracking".into(),
+        ));
+    }
     if args.family.family != Family::Pid {
-        if args.objective == ObjectiveChoice::Tracking {
-            return Err(CliError::Usage(
-                "--objective tracking tunes the PID; --controller fopid|adrc take the flat-phase objective".into(),
-            ));
-        }
         if args.scale.is_some() {
             return Err(CliError::Usage(
                 "--scale applies to the PID; the FOPID and ADRC boxes have their own scales".into(),
+            ));
+        }
+        if args.objective == ObjectiveChoice::Tracking {
+            return controller_choice::tune_tracking(args, &file, algorithm);
+        }
+        if args.scenarios.is_some() || args.aggregate.is_some() || args.restarts.is_some() {
+            return Err(CliError::Usage(
+                "--scenarios, --aggregate and --restarts need --objective tracking".into(),
             ));
         }
         let generations = o.generations;
