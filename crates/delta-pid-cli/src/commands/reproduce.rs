@@ -14,6 +14,9 @@ use crate::report::write_report;
 /// The tuning seed of `--beyond-pid` (the one `docs/beyond-pid.md` reports).
 const BEYOND_PID_SEED: u64 = 1;
 
+/// The seed of the tracking-tuned runs (the tracking section's, and `--beyond-pid`'s).
+const TRACKING_SEED: u64 = 0;
+
 /// Arguments of `reproduce`.
 #[derive(Debug, Args)]
 pub(crate) struct ReproduceArgs {
@@ -30,8 +33,10 @@ pub(crate) struct ReproduceArgs {
     /// No progress on stderr.
     #[arg(long)]
     pub(crate) quiet: bool,
-    /// Also compare the PIDs with a flat-phase-tuned linear ADRC and FOPID (not in the paper):
-    /// beyond-pid.md and beyond-pid.json (the config's optimizer, seed 1).
+    /// Also compare the PIDs with the linear ADRC and the FOPID (not in the paper), each tuned
+    /// by flat phase (seed 1) and for tracking (seed 0, best of 4 runs, as the PID of the
+    /// tracking section): a section of report.md, three SVG figures and beyond-pid.json.
+    /// Opt-in: about ten more tuning runs (docs/beyond-pid.md gives the cost).
     #[arg(long)]
     pub(crate) beyond_pid: bool,
     /// Runs per controller of the Monte-Carlo section (default: the config's
@@ -125,18 +130,25 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         })
         .and_then(|mut files| {
             bar.set_message("beyond the paper: tuning for tracking, Pareto front");
-            beyond_the_paper(&config, staged.path(), &mut files)?;
-            Ok(files)
+            let tracked = beyond_the_paper(&config, staged.path(), &mut files)?;
+            Ok((files, tracked))
         });
-    let written = written.and_then(|mut files| {
+    let written = written.and_then(|(mut files, tracked_pid)| {
         if args.beyond_pid {
-            bar.set_message("beyond PID: ADRC and FOPID tuning and tracking");
+            bar.set_message("beyond PID: ADRC and FOPID tuning (flat phase, tracking)");
             let algorithm = config.optimizer.chosen()?;
-            let rows = delta_pid::reproduction::beyond_pid::beyond_pid(
+            let tracking = delta_pid::reproduction::beyond_pid::TrackingTuning {
+                seed: TRACKING_SEED,
+                generations: config.tuning()?.generation_budget(),
+                restarts: crate::commands::tune::DEFAULT_RESTARTS as usize,
+                pid: Some(tracked_pid),
+            };
+            let rows = delta_pid::reproduction::beyond_pid::beyond_pid_study(
                 &config.spec,
                 algorithm,
                 BEYOND_PID_SEED,
                 config.optimizer.generations,
+                Some(tracking),
             )
             .map_err(CliError::failed)?;
             files.extend(crate::report::beyond_pid::write(&rows, staged.path())?);
@@ -188,11 +200,12 @@ pub(crate) fn config(args: &ConfigArgs) -> Output {
 /// The section "Beyond the paper: tuning for tracking" (issue 9): runs the facade's
 /// [`TrackingStudyPlan`] with this file's specs, box, robot and optimizer, writes its files and
 /// appends its markdown to `report.md` (after the paper's sections, which stay as they are).
+/// Returns the tracking-tuned PID (for `--beyond-pid`).
 fn beyond_the_paper(
     config: &Config,
     out: &std::path::Path,
     files: &mut Vec<String>,
-) -> Result<(), CliError> {
+) -> Result<delta_pid::controllers::StandardPid, CliError> {
     use delta_pid::reproduction::tracking::{STUDY_LOAD_KG, TrackingStudyPlan};
     use delta_pid::simulation::ScenarioKind;
     use std::io::Write as _;
@@ -216,7 +229,7 @@ fn beyond_the_paper(
         )
         .with_tuning(
             tuning.optimizer(),
-            0,
+            TRACKING_SEED,
             tuning.generation_budget(),
             crate::commands::tune::DEFAULT_RESTARTS as usize,
         );
@@ -230,5 +243,5 @@ fn beyond_the_paper(
         .and_then(|mut f| f.write_all(md.as_bytes()))
         .map_err(CliError::io(&report))?;
     files.extend(extra);
-    Ok(())
+    Ok(study.tuned.gains)
 }

@@ -12,14 +12,21 @@ use plotters::prelude::*;
 use crate::error::CliError;
 
 /// Line colours: blue for the robust PID / first series, orange for the baseline of [2] / second
-/// series, as in the paper's figures; then further distinct colours.
-const COLORS: [RGBColor; 6] = [
+/// series, as in the paper's figures; then further distinct colours (the beyond-PID figures draw
+/// up to eleven controllers).
+const COLORS: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(140, 86, 75),
     RGBColor(127, 127, 127),
+    RGBColor(227, 119, 194),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+    RGBColor(0, 0, 0),
+    RGBColor(255, 187, 120),
+    RGBColor(152, 223, 138),
 ];
 /// Colour of specification bounds and marks.
 const BOUND_COLOR: RGBColor = RGBColor(214, 39, 40);

@@ -6,6 +6,14 @@
 //! (25)–(28), evaluated by it, not here). [`TrackingPareto`] is the two-objective problem
 //! (J of eq. 24, tracking RMS) under the same constraints, for NSGA-II.
 //!
+//! Beyond the PID (issue 12), the same objective takes any [`JointController`]
+//! (`TuningObjective<JointController>`): the FOPID (Oustaloup + Tustin) and the linear ADRC
+//! (discrete ESO, with or without the reference derivatives), decoded by
+//! [`JointFopid`](super::JointFopid) and [`JointAdrc`](super::JointAdrc); their constraints are
+//! specs (a)–(e) of their loop with 1/s² (general analysis: Nyquist for the FOPID,
+//! Routh–Hurwitz for the ADRC) and the surrogate runs their discrete laws through
+//! [`JointLaw`]. The PID's own path (`TuningObjective<StandardPid>`) is unchanged.
+//!
 //! # The cost
 //! For one scenario the error is the quadratic mean of the x, y and z RMS errors (mm),
 //! √((e_x² + e_y² + e_z²)/3), over the 12 001 controller ticks of [0, 12] s
