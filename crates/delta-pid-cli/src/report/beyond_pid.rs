@@ -99,7 +99,7 @@ fn findings(rows: &[BeyondPidRow], out: &mut String) {
 
 /// The rows as a Markdown section of `report.md`.
 pub(crate) fn markdown(rows: &[BeyondPidRow]) -> String {
-    let mut out = String::from(
+    let mut out = format!(
         "\n## Beyond PID: linear ADRC and FOPID (not in the paper)\n\n\
          The paper's conclusion proposes FOPID and ADRC as future work (issue 12). Same specs \
          (a)-(e), same cost J (eq. 24), same simulator and scenarios for every row. `tuned by`: \
@@ -110,7 +110,9 @@ pub(crate) fn markdown(rows: &[BeyondPidRow]) -> String {
          feed-forward (the paper's tables); the ADRC rows marked r, r', r'' feed the reference \
          derivatives through their own law, a 2-DOF structure the PIDs do not have, which is why \
          their nominal error nearly vanishes. The FOPID's closed-loop stability is decided by the \
-         Nyquist criterion, the ADRC's by Routh-Hurwitz. RMS columns: x, y, z (mm).\n\n",
+         Nyquist criterion, the ADRC's by Routh-Hurwitz. RMS columns: x, y, z (mm); the {HEAVY_LOAD_KG} \
+         kg column is the Table VI inputs (noise, disturbance) with that load on the plant, the \
+         controller's model keeping 0.1 kg.\n\n",
     );
     let _ = writeln!(
         out,
