@@ -5,13 +5,17 @@
 //!
 //! Group `overhead_d30`: every algorithm for 30 000 evaluations of sphere-30 (about 10 ns an
 //! evaluation, timed alone as `sphere30_one_evaluation`), reported per evaluation (criterion's
-//! throughput): the optimizer's own cost per evaluation at D = 30.
+//! throughput): the optimizer's own cost per evaluation at D = 30. This group is timed in the
+//! benchmark thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`, through criterion's `iter_custom`),
+//! not wall-clock time, so that a run on a loaded machine is not inflated by the time the thread
+//! waits for a core; on an idle machine the two agree.
 //!
 //! `cargo bench -p swarm-opt --bench overhead -- --warm-up-time 1 --measurement-time 3`
 //! `cargo bench -p swarm-opt --bench overhead -- overhead_d30`
 
 use criterion::Criterion;
 use std::hint::black_box;
+use std::time::Duration;
 
 use swarm_opt::benchmarks::{G06, Sphere};
 use swarm_opt::{AnyAlgorithm, ConstraintHandling, De, Problem, Pso, PsoDe, Runner, UpdateOrder};
@@ -115,12 +119,21 @@ fn microsecond_evaluations(c: &mut Criterion) {
     group.finish();
 }
 
+/// `iters` calls of `f`, timed in this thread's CPU time.
+fn cpu_timed<T>(iters: u64, mut f: impl FnMut() -> T) -> Duration {
+    let start = cpu_time::ThreadTime::now();
+    for _ in 0..iters {
+        black_box(f());
+    }
+    start.elapsed()
+}
+
 fn overhead_d30(c: &mut Criterion) {
     const EVALUATIONS: usize = 30_000;
     let problem = Sphere::new(30);
     let mut group = c.benchmark_group("overhead_d30");
     group.bench_function("sphere30_one_evaluation", |b| {
-        b.iter(|| problem.objective(black_box(&[0.5; 30])));
+        b.iter_custom(|iters| cpu_timed(iters, || problem.objective(black_box(&[0.5; 30]))));
     });
     for name in [
         "pso",
@@ -149,7 +162,7 @@ fn overhead_d30(c: &mut Criterion) {
         // The throughput is the run's own count (a run overshoots by less than a generation).
         let used = run().expect("valid settings");
         group.throughput(criterion::Throughput::Elements(used as u64));
-        group.bench_function(name, |b| b.iter(run));
+        group.bench_function(name, |b| b.iter_custom(|iters| cpu_timed(iters, run)));
     }
     group.finish();
 }

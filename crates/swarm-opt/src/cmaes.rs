@@ -32,7 +32,8 @@
 //!   `w'_i / Σ w'^+` for `i ≤ μ`, the negative ones scaled to
 //!   `min(α_μ^-, α_{μeff}^-, α_posdef^-)` (eqs. 50–52) of their sum; with
 //!   [`CmaEs::with_active`]`(false)` the classic positive log weights (`w_i = 0` for `i > μ`).
-//! * **eigendecomposition** `C = B D² Bᵀ` by the cyclic Jacobi method (written here, into
+//! * **eigendecomposition** `C = B D² Bᵀ` by Householder tridiagonalisation and the implicit QL
+//!   iteration (EISPACK's `tred2`/`tql2`, as in Hansen's reference `cmaes.c`; written here, into
 //!   buffers allocated by `init`: no allocation per generation), lazily, every
 //!   `⌈1/(10 n (c_1 + c_μ))⌉` generations as the tutorial suggests (section B.2); eigenvalues
 //!   below `1e-20 · max` are raised to it.
@@ -500,7 +501,7 @@ impl CmaState {
             cov: vec![0.0; n * n],
             b: vec![0.0; n * n],
             d: vec![1.0; n],
-            work: vec![0.0; n * n],
+            work: vec![0.0; (n * n).max(2 * n)],
             z: vec![0.0; lambda * n],
             y: vec![0.0; lambda * n],
             xs: vec![0.0; lambda * n],
@@ -712,19 +713,20 @@ impl CmaState {
         }
     }
 
-    /// `C = B D² Bᵀ` by cyclic Jacobi rotations in the preallocated buffers.
+    /// `C = B D² Bᵀ` ([`symmetric_eigen`]) in the preallocated buffers.
     fn decompose(&mut self) {
         self.last_eigen = self.run_generation;
         let n = self.n;
         if self.cov.iter().any(|c| !c.is_finite()) {
             return; // the NonFinite criterion ends the run
         }
-        self.work.copy_from_slice(&self.cov);
-        jacobi_eigen(n, &mut self.work, &mut self.b);
-        let max = (0..n).map(|i| self.work[i * n + i]).fold(0.0, f64::max);
+        self.b.copy_from_slice(&self.cov);
+        let (eigenvalues, scratch) = self.work.split_at_mut(n);
+        symmetric_eigen(n, &mut self.b, eigenvalues, &mut scratch[..n]);
+        let max = eigenvalues.iter().copied().fold(0.0, f64::max);
         let floor = (max * 1e-20).max(f64::MIN_POSITIVE);
-        for i in 0..n {
-            self.d[i] = self.work[i * n + i].max(floor).sqrt();
+        for (d, &l) in self.d.iter_mut().zip(eigenvalues.iter()) {
+            *d = l.max(floor).sqrt();
         }
     }
 
@@ -972,60 +974,184 @@ pub(crate) fn untransform(u: f64) -> f64 {
     }
 }
 
-/// Cyclic Jacobi eigendecomposition of the symmetric `n × n` matrix `a` (row-major, destroyed:
-/// its diagonal ends as the eigenvalues); `v` receives the eigenvectors in its columns. No
-/// allocation.
-pub(crate) fn jacobi_eigen(n: usize, a: &mut [f64], v: &mut [f64]) {
-    v.fill(0.0);
-    for i in 0..n {
-        v[i * n + i] = 1.0;
+/// Eigendecomposition of the symmetric `n × n` matrix given in `v` (row-major): on return `v`
+/// holds the orthonormal eigenvectors in its columns, `d` the eigenvalues (unsorted), `e` is
+/// scratch. Householder reduction to tridiagonal form, then the implicit QL iteration with
+/// Wilkinson-type shifts, accumulating the transformations: the EISPACK procedures `tred2` and
+/// `tql2` (H. Bowdler, R. S. Martin, C. Reinsch, J. H. Wilkinson, Numer. Math. 11, 293–306
+/// (1968); R. S. Martin, C. Reinsch, J. H. Wilkinson, Numer. Math. 11, 181–195 (1968)), the
+/// method of Hansen's reference C implementation of CMA-ES (`cmaes.c`). About `9 n³` flops
+/// against the `O(10) · 6 n³` of cyclic Jacobi sweeps. No allocation.
+pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
+    if n == 0 {
+        return;
     }
-    for _sweep in 0..64 {
-        let mut off = 0.0;
-        let mut diag = 0.0;
-        for i in 0..n {
-            diag += a[i * n + i] * a[i * n + i];
-            for j in i + 1..n {
-                off += a[i * n + j] * a[i * n + j];
+    tridiagonalise(n, v, d, e);
+    tridiagonal_ql(n, v, d, e);
+}
+
+/// `tred2`: `v = Q`, `d` the diagonal and `e[1..]` the sub-diagonal of `Qᵀ A Q`.
+fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
+    let at = |i: usize, j: usize| i * n + j;
+    for j in 0..n {
+        d[j] = v[at(n - 1, j)];
+    }
+    for i in (1..n).rev() {
+        // Scale row i's part left of the diagonal to avoid under/overflow.
+        let scale: f64 = d[..i].iter().map(|x| x.abs()).sum();
+        let mut h = 0.0;
+        if scale == 0.0 {
+            e[i] = d[i - 1];
+            for j in 0..i {
+                d[j] = v[at(i - 1, j)];
+                v[at(i, j)] = 0.0;
+                v[at(j, i)] = 0.0;
+            }
+        } else {
+            // The Householder vector.
+            for dk in &mut d[..i] {
+                *dk /= scale;
+                h += *dk * *dk;
+            }
+            let f = d[i - 1];
+            let g = if f > 0.0 { -h.sqrt() } else { h.sqrt() };
+            e[i] = scale * g;
+            h -= f * g;
+            d[i - 1] = f - g;
+            e[..i].fill(0.0);
+            // Apply the similarity transformation to the remaining columns.
+            for j in 0..i {
+                let f = d[j];
+                v[at(j, i)] = f;
+                let mut g = e[j] + v[at(j, j)] * f;
+                for k in j + 1..i {
+                    g += v[at(k, j)] * d[k];
+                    e[k] += v[at(k, j)] * f;
+                }
+                e[j] = g;
+            }
+            let mut f = 0.0;
+            for j in 0..i {
+                e[j] /= h;
+                f += e[j] * d[j];
+            }
+            let hh = f / (h + h);
+            for j in 0..i {
+                e[j] -= hh * d[j];
+            }
+            for j in 0..i {
+                let (f, g) = (d[j], e[j]);
+                for k in j..i {
+                    v[at(k, j)] -= f * e[k] + g * d[k];
+                }
+                d[j] = v[at(i - 1, j)];
+                v[at(i, j)] = 0.0;
             }
         }
-        if off <= 1e-30 * diag || off == 0.0 {
-            return;
-        }
-        for p in 0..n {
-            for q in p + 1..n {
-                let apq = a[p * n + q];
-                if apq == 0.0 {
-                    continue;
+        d[i] = h;
+    }
+    // Accumulate the transformations.
+    for i in 0..n - 1 {
+        v[at(n - 1, i)] = v[at(i, i)];
+        v[at(i, i)] = 1.0;
+        let h = d[i + 1];
+        if h != 0.0 {
+            for k in 0..=i {
+                d[k] = v[at(k, i + 1)] / h;
+            }
+            for j in 0..=i {
+                let mut g = 0.0;
+                for k in 0..=i {
+                    g += v[at(k, i + 1)] * v[at(k, j)];
                 }
-                let (app, aqq) = (a[p * n + p], a[q * n + q]);
-                let theta = (aqq - app) / (2.0 * apq);
-                let t = if theta.abs() > 1e150 {
-                    0.5 / theta
-                } else {
-                    theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
-                };
-                let c = 1.0 / (t * t + 1.0).sqrt();
-                let s = t * c;
-                for k in 0..n {
-                    let (akp, akq) = (a[k * n + p], a[k * n + q]);
-                    a[k * n + p] = c * akp - s * akq;
-                    a[k * n + q] = s * akp + c * akq;
-                }
-                for k in 0..n {
-                    let (apk, aqk) = (a[p * n + k], a[q * n + k]);
-                    a[p * n + k] = c * apk - s * aqk;
-                    a[q * n + k] = s * apk + c * aqk;
-                }
-                a[p * n + q] = 0.0;
-                a[q * n + p] = 0.0;
-                for k in 0..n {
-                    let (vkp, vkq) = (v[k * n + p], v[k * n + q]);
-                    v[k * n + p] = c * vkp - s * vkq;
-                    v[k * n + q] = s * vkp + c * vkq;
+                for k in 0..=i {
+                    v[at(k, j)] -= g * d[k];
                 }
             }
         }
+        for k in 0..=i {
+            v[at(k, i + 1)] = 0.0;
+        }
+    }
+    for j in 0..n {
+        d[j] = v[at(n - 1, j)];
+        v[at(n - 1, j)] = 0.0;
+    }
+    v[at(n - 1, n - 1)] = 1.0;
+    e[0] = 0.0;
+}
+
+/// `tql2`: the eigenvalues of the tridiagonal matrix (`d`, `e[1..]`) into `d`, the
+/// transformations accumulated into `v`'s columns.
+fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
+    /// At most this many QL iterations per eigenvalue (about 1.5 are typical); a guard only.
+    const MAX_ITERATIONS: usize = 60;
+    let at = |i: usize, j: usize| i * n + j;
+    for i in 1..n {
+        e[i - 1] = e[i];
+    }
+    e[n - 1] = 0.0;
+    let mut f = 0.0;
+    let mut tst1: f64 = 0.0;
+    let eps = f64::EPSILON;
+    for l in 0..n {
+        // Find a small sub-diagonal element.
+        tst1 = tst1.max(d[l].abs() + e[l].abs());
+        let mut m = l;
+        while m < n - 1 && e[m].abs() > eps * tst1 {
+            m += 1;
+        }
+        // e[m] is negligible: d[l] is an eigenvalue once e[l] is; iterate until it is.
+        if m > l {
+            for _ in 0..MAX_ITERATIONS {
+                // The shift.
+                let mut g = d[l];
+                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
+                let mut r = p.hypot(1.0);
+                if p < 0.0 {
+                    r = -r;
+                }
+                d[l] = e[l] / (p + r);
+                d[l + 1] = e[l] * (p + r);
+                let dl1 = d[l + 1];
+                let mut h = g - d[l];
+                for di in &mut d[l + 2..n] {
+                    *di -= h;
+                }
+                f += h;
+                // The implicit QL transformation.
+                p = d[m];
+                let (mut c, mut c2, mut c3) = (1.0, 1.0, 1.0);
+                let el1 = e[l + 1];
+                let (mut s, mut s2) = (0.0, 0.0);
+                for i in (l..m).rev() {
+                    c3 = c2;
+                    c2 = c;
+                    s2 = s;
+                    g = c * e[i];
+                    h = c * p;
+                    r = p.hypot(e[i]);
+                    e[i + 1] = s * r;
+                    s = e[i] / r;
+                    c = p / r;
+                    p = c * d[i] - s * g;
+                    d[i + 1] = h + s * (c * g + s * d[i]);
+                    for k in 0..n {
+                        let (vi, vi1) = (v[at(k, i)], v[at(k, i + 1)]);
+                        v[at(k, i + 1)] = s * vi + c * vi1;
+                        v[at(k, i)] = c * vi - s * vi1;
+                    }
+                }
+                p = -s * s2 * c3 * el1 * e[l] / dl1;
+                e[l] = s * p;
+                d[l] = c * p;
+                if e[l].abs() <= eps * tst1 {
+                    break;
+                }
+            }
+        }
+        d[l] += f;
+        e[l] = 0.0;
     }
 }
 
@@ -1036,28 +1162,66 @@ mod tests {
     use rand::SeedableRng;
 
     #[test]
-    fn jacobi_reconstructs_a_symmetric_matrix() {
-        let n = 6;
+    fn eigen_reconstructs_symmetric_matrices() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let mut m = vec![0.0; n * n];
-        for i in 0..n {
-            for j in i..n {
-                let x = rng.random::<f64>() - 0.5;
-                m[i * n + j] = x;
-                m[j * n + i] = x;
-            }
-        }
-        let mut a = m.clone();
-        let mut v = vec![0.0; n * n];
-        jacobi_eigen(n, &mut a, &mut v);
-        for i in 0..n {
-            for j in 0..n {
-                let r: f64 = (0..n)
-                    .map(|k| v[i * n + k] * a[k * n + k] * v[j * n + k])
-                    .sum();
-                assert_relative_eq!(r, m[i * n + j], epsilon = 1e-12);
-                let o: f64 = (0..n).map(|k| v[k * n + i] * v[k * n + j]).sum();
-                assert_relative_eq!(o, if i == j { 1.0 } else { 0.0 }, epsilon = 1e-12);
+        for n in [1, 2, 3, 6, 17, 30] {
+            for case in 0..4 {
+                let mut m = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in i..n {
+                        let x = match case {
+                            0 => rng.random::<f64>() - 0.5,
+                            // a zero row and column (scale = 0 in the reduction)
+                            1 if i == n / 2 || j == n / 2 => 0.0,
+                            1 => rng.random::<f64>() - 0.5,
+                            // diagonal, with a repeated eigenvalue
+                            2 if i == j => f64::from(u32::try_from(i % 3).unwrap()),
+                            2 => 0.0,
+                            // ill-conditioned: eigenvalues 1 .. 1e12 in a random basis
+                            _ => 0.0,
+                        };
+                        m[i * n + j] = x;
+                        m[j * n + i] = x;
+                    }
+                }
+                if case == 3 {
+                    let mut q = vec![0.0; n * n];
+                    fill_standard_normal(&mut rng, &mut q);
+                    let (mut d, mut e) = (vec![0.0; n], vec![0.0; n]);
+                    let mut sym = q.clone();
+                    for i in 0..n {
+                        for j in 0..n {
+                            sym[i * n + j] = q[i * n + j] + q[j * n + i];
+                        }
+                    }
+                    symmetric_eigen(n, &mut sym, &mut d, &mut e); // a random orthogonal basis
+                    for i in 0..n {
+                        for j in 0..n {
+                            m[i * n + j] = (0..n)
+                                .map(|k| {
+                                    let l = 10f64.powf(12.0 * k as f64 / (n.max(2) - 1) as f64);
+                                    sym[i * n + k] * l * sym[j * n + k]
+                                })
+                                .sum();
+                        }
+                    }
+                }
+                let mut v = m.clone();
+                let (mut d, mut e) = (vec![0.0; n], vec![0.0; n]);
+                symmetric_eigen(n, &mut v, &mut d, &mut e);
+                let norm = m.iter().map(|x| x.abs()).fold(1e-300, f64::max);
+                for i in 0..n {
+                    for j in 0..n {
+                        let r: f64 = (0..n).map(|k| v[i * n + k] * d[k] * v[j * n + k]).sum();
+                        assert!(
+                            (r - m[i * n + j]).abs() <= 1e-13 * norm,
+                            "n {n} case {case} ({i}, {j}): {r} vs {}",
+                            m[i * n + j]
+                        );
+                        let o: f64 = (0..n).map(|k| v[k * n + i] * v[k * n + j]).sum();
+                        assert_relative_eq!(o, if i == j { 1.0 } else { 0.0 }, epsilon = 1e-13);
+                    }
+                }
             }
         }
     }
