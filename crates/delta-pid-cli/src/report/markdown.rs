@@ -170,6 +170,30 @@ pub(super) fn report(r: &Reproduction, files: &[String]) -> String {
             a.median_evaluations
         );
     }
+    for b in &r.tuning.beyond_the_paper {
+        let _ = writeln!(
+            w,
+            "| {} (beyond the paper) | {}/{} ({:.0} %) | {:.5} | [{:.5}, {:.5}] | {:.0} % | {:.0} |",
+            b.algorithm.key().to_uppercase(),
+            b.successes,
+            b.runs,
+            100.0 * b.successes as f64 / b.runs.max(1) as f64,
+            b.cost.median,
+            b.cost.q1,
+            b.cost.q3,
+            100.0 * b.feasible_rate,
+            b.median_evaluations
+        );
+    }
+    if let Some(b) = r.tuning.beyond_the_paper.first() {
+        let _ = writeln!(
+            w,
+            "\nRows marked *beyond the paper* are swarm-opt's other algorithms on the same problem and seeds,\n\
+             each with a budget of {} evaluations (the paper's NP × (generations + 1)); jDE with NP 50,\n\
+             the others with their defaults. They are not used for the tuned gains.",
+            b.budget
+        );
+    }
     let _ = writeln!(
         w,
         "\nThe paper shows one convergence curve per algorithm (Fig. 5) and claims PSO-DE converges best;\n\

@@ -9,7 +9,9 @@
 //!    the general analysis of `freqspec` ([`analyse`]).
 //! 2. **Tuning study** (Fig. 5): PSO, DE and PSO-DE at the configured budget (Table II: NP = 50,
 //!    50 generations) over seeds `0..seeds`; success = feasible and within 1 % of the best known
-//!    cost ([`success_study`]). The lowest-cost PSO-DE run gives the *tuned* gains.
+//!    cost ([`success_study`]). The lowest-cost PSO-DE run gives the *tuned* gains. Beyond the
+//!    paper, jDE, L-SHADE, CMA-ES and Nelder–Mead on the same problem and seeds at the same
+//!    evaluation budget ([`BeyondPaperRow`]).
 //! 3. **Tracking** (Tables IV and VI, Figs. 9–14): the nominal and robustness scenarios for the
 //!    robust PID, the baseline of \[2\] and the tuned gains, with the time series.
 //!
@@ -26,6 +28,10 @@
 //! let r = plan.run(&mut |_stage| {})?;
 //! assert!(r.frequency.robust_pid.report.feasible());
 //! assert!(!r.frequency.angel_viola.report.feasible());
+//! // Fig. 5 beyond the paper: jDE, L-SHADE, CMA-ES, Nelder–Mead at the paper's 2 550 evaluations.
+//! let beyond = &r.tuning.beyond_the_paper;
+//! assert_eq!(beyond.iter().map(|b| b.algorithm.key()).collect::<Vec<_>>(), ["jde", "lshade", "cmaes", "nelder-mead"]);
+//! assert!(beyond.iter().all(|b| b.budget == 2550 && b.runs == 2 && b.median_evaluations < 2650.0));
 //! let run = r.tracking_run(ScenarioKind::Nominal, ControllerKey::RobustPid).unwrap();
 //! assert!(run.metrics.rms_position_mm[0] < 1.0);
 //! # Ok::<(), delta_pid::Error>(())
@@ -49,8 +55,11 @@ use crate::freqspec::{DoubleIntegrator, LoopPoint, LoopSpec, Series as Loop, Spe
 use crate::simulation::{
     Controller, PublishedRms, Scenario, ScenarioKind, TimeSeries, TrackingMetrics, published_rms,
 };
-use crate::swarm_opt::AnyAlgorithm;
-use crate::tuning::{BEST_KNOWN, StudyOutcome, TuningConfig, analyse, success_study};
+use crate::swarm_opt::{AnyAlgorithm, Jde, Runner};
+use crate::tuning::{
+    BEST_KNOWN, Quartiles, SUCCESS_TOLERANCE, StudyOutcome, TuningConfig, TuningReport, analyse,
+    success_study,
+};
 
 /// The paper, as `results.json` cites it.
 pub const PAPER_CITATION: &str =
@@ -259,6 +268,52 @@ pub struct TuningStudy {
     pub lowest_cost_found: f64,
     /// The lowest-cost feasible PSO-DE run (or, if none, of any algorithm).
     pub tuned_gains: StandardPid,
+    /// Beyond the paper: the other algorithms of `swarm-opt` on the same problem and seeds at the
+    /// study's evaluation budget ([`ReproductionPlan::with_beyond_the_paper`]); not part of
+    /// [`TuningStudy::lowest_cost_found`] nor of the tuned gains.
+    pub beyond_the_paper: Vec<BeyondPaperRow>,
+}
+
+/// One row of the Fig. 5 table beyond the paper: an algorithm run from seeds `0..seeds` on the
+/// study's problem with an evaluation budget equal to the paper's, NP × (generations + 1) of
+/// the study's first algorithm (2 550 for Table II), checked between generations (a run may
+/// overshoot by less than one generation; an algorithm may stop earlier on its own criterion).
+/// Success as in the study: feasible and within [`SUCCESS_TOLERANCE`] of the best known cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeyondPaperRow {
+    /// The algorithm, with its settings.
+    pub algorithm: AnyAlgorithm,
+    /// The evaluation budget each run had.
+    pub budget: usize,
+    /// Number of runs (seeds).
+    pub runs: usize,
+    /// Number of successful runs.
+    pub successes: usize,
+    /// Fraction of runs returning a feasible controller.
+    pub feasible_rate: f64,
+    /// Quartiles of the final cost (+∞ for an infeasible run).
+    pub cost: Quartiles,
+    /// Median evaluations per run.
+    pub median_evaluations: f64,
+}
+
+/// The default algorithms beyond the paper in the Fig. 5 table, each with its crate defaults
+/// except jDE's population (50, the study's NP, instead of Brest et al.'s 100, which leaves
+/// only 25 generations at this budget): jDE, L-SHADE (18·D → 4 over the budget), CMA-ES (IPOP)
+/// and the restarted Nelder–Mead simplex.
+#[must_use]
+pub fn beyond_the_paper_algorithms() -> Vec<AnyAlgorithm> {
+    let jde = match Jde::default().with_population(50) {
+        Ok(j) => j,
+        Err(_) => Jde::default(),
+    };
+    let mut algorithms = vec![AnyAlgorithm::from(jde)];
+    algorithms.extend(
+        ["lshade", "cmaes", "nelder-mead"]
+            .iter()
+            .filter_map(|k| k.parse::<AnyAlgorithm>().ok()),
+    );
+    algorithms
 }
 
 /// The paper's row for a tracking run and the ratios ours/paper.
@@ -391,6 +446,7 @@ pub fn ratios(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
 pub struct ReproductionPlan {
     tuning: TuningConfig,
     algorithms: Vec<AnyAlgorithm>,
+    beyond_the_paper: Vec<AnyAlgorithm>,
     nominal: Scenario,
     robustness: Scenario,
     seeds: u64,
@@ -404,6 +460,7 @@ impl ReproductionPlan {
         Self {
             tuning: TuningConfig::paper(),
             algorithms: AnyAlgorithm::PAPER.to_vec(),
+            beyond_the_paper: beyond_the_paper_algorithms(),
             nominal: Scenario::nominal(),
             robustness: Scenario::robustness(),
             seeds: 20,
@@ -424,6 +481,18 @@ impl ReproductionPlan {
     #[must_use]
     pub fn with_algorithms(mut self, algorithms: impl IntoIterator<Item = AnyAlgorithm>) -> Self {
         self.algorithms = algorithms.into_iter().collect();
+        self
+    }
+
+    /// The algorithms beyond the paper added to the Fig. 5 table ([`BeyondPaperRow`]); default
+    /// [`beyond_the_paper_algorithms`], none with an empty list. L-SHADE's population reduction
+    /// is set to the study's budget.
+    #[must_use]
+    pub fn with_beyond_the_paper(
+        mut self,
+        algorithms: impl IntoIterator<Item = AnyAlgorithm>,
+    ) -> Self {
+        self.beyond_the_paper = algorithms.into_iter().collect();
         self
     }
 
@@ -544,6 +613,43 @@ impl ReproductionPlan {
             .map(|r| r.cost)
             .fold(f64::INFINITY, f64::min);
 
+        // 2b. Beyond the paper: the same problem and seeds at the study's evaluation budget.
+        let budget = study.population().max(1) * (self.tuning.generation_budget() + 1);
+        let threshold = best_known.report.cost * (1.0 + SUCCESS_TOLERANCE);
+        let problem = self.tuning.problem();
+        let mut beyond_the_paper = Vec::with_capacity(self.beyond_the_paper.len());
+        for &algorithm in &self.beyond_the_paper {
+            let algorithm = match algorithm {
+                AnyAlgorithm::Lshade(l) => l.with_max_evaluations(budget)?.into(),
+                other => other,
+            };
+            let (mut costs, mut evaluations) = (Vec::new(), Vec::new());
+            let (mut successes, mut feasible) = (0, 0);
+            for seed in 0..seeds {
+                let report = Runner::new(&problem, algorithm)
+                    .seed(seed)
+                    .unlimited_generations()
+                    .max_evaluations(budget)
+                    .run()?;
+                let analysis = analyse(&problem.decode(&report.x)?, &spec)?;
+                let ok = report.feasible && analysis.feasible();
+                let cost = if ok { analysis.cost() } else { f64::INFINITY };
+                feasible += usize::from(ok);
+                successes += usize::from(ok && cost <= threshold);
+                costs.push(cost);
+                evaluations.push(report.evaluations as f64);
+            }
+            beyond_the_paper.push(BeyondPaperRow {
+                algorithm,
+                budget,
+                runs: costs.len(),
+                successes,
+                feasible_rate: feasible as f64 / costs.len().max(1) as f64,
+                cost: Quartiles::of(&mut costs),
+                median_evaluations: Quartiles::of(&mut evaluations).median,
+            });
+        }
+
         // 3. Tracking.
         let contenders = [
             (ControllerKey::RobustPid, Controller::RobustPid),
@@ -591,6 +697,7 @@ impl ReproductionPlan {
                 study,
                 lowest_cost_found,
                 tuned_gains,
+                beyond_the_paper,
             },
             tracking,
             compared_with_paper: self.compare_with_paper,
