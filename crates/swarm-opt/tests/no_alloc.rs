@@ -45,7 +45,7 @@ fn steps_allocate_nothing<P: Problem>(problem: &P, a: AnyAlgorithm) {
 
 /// CMA-ES allocates only at an IPOP restart to a larger λ than any before (its sample buffers
 /// grow once, by `Vec::resize`: at most 8 allocations — weights, z, y, samples, objectives,
-/// constraints, violations, order); every other generation, the eigendecompositions (Jacobi, in
+/// constraints, violations, order); every other generation, the eigendecompositions (tridiagonal QL, in
 /// place) included, allocates nothing.
 fn cma_allocates_only_at_restarts<P: Problem>(problem: &P) {
     let a = CmaEs::default()
