@@ -7,7 +7,12 @@
 //! cargo run --release -p delta-pid --example eq29_budget
 //! cargo run --release -p delta-pid --example eq29_budget -- --seeds 20 --budget 2550 --algorithms de,jde
 //! cargo run --release -p delta-pid --example eq29_budget -- --algorithms lshade,cmaes --population 20
+//! cargo run --release -p delta-pid --example eq29_budget -- --algorithms lshade,jde --runs 2
 //! ```
+//!
+//! `--runs K` (default 1) splits each seed's budget into K independent runs of budget / K
+//! evaluations (seeds `seed + 1000 r`, r = 0..K), the best feasible end point taken: restarts
+//! within the same budget, every evaluation counted.
 //!
 //! Every algorithm gets the same evaluation budget (checked between generations, so a run may
 //! overshoot by less than one generation; L-SHADE gets it as its own `max_evaluations`, so its
@@ -24,6 +29,7 @@ fn main() {
     let mut budget = 2_550usize;
     let mut algorithms = "pso-de,pso,de,jde,lshade,cmaes,nelder-mead".to_owned();
     let mut population: Option<usize> = None;
+    let mut runs = 1usize;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -32,6 +38,7 @@ fn main() {
             "--budget" => budget = value.parse().expect("--budget N"),
             "--algorithms" => algorithms = value,
             "--population" => population = Some(value.parse().expect("--population N")),
+            "--runs" => runs = value.parse().expect("--runs K"),
             other => {
                 eprintln!("unknown argument {other}");
                 std::process::exit(2);
@@ -44,8 +51,13 @@ fn main() {
     );
     let mut g = [0.0; NUM_CONSTRAINTS];
     let best = problem.evaluate(&BEST_KNOWN.as_array().map(f64::ln), &mut g);
+    assert!(
+        runs >= 1 && budget / runs > 0,
+        "--runs K with 1 <= K <= budget"
+    );
     println!(
-        "eq. 29, log scale, budget {budget} evaluations, {seeds} seeds; BEST_KNOWN cost {best:.6}"
+        "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each), {seeds} seeds; BEST_KNOWN cost {best:.6}",
+        budget / runs
     );
     println!();
     println!(
@@ -58,28 +70,31 @@ fn main() {
             Some(n) => a.with_population(n).expect("a valid population"),
             None => a,
         };
+        let part = budget / runs;
         let a = match a {
-            AnyAlgorithm::Lshade(l) => l.with_max_evaluations(budget).expect("budget > 0").into(),
+            AnyAlgorithm::Lshade(l) => l.with_max_evaluations(part).expect("budget > 0").into(),
             other => other,
         };
         let mut costs = Vec::new();
         let mut evaluations = Vec::new();
         let mut ok = 0;
         for seed in 0..seeds {
-            let r = Runner::new(&problem, a)
-                .seed(seed)
-                .unlimited_generations()
-                .max_evaluations(budget)
-                .run()
-                .expect("valid settings");
-            let cost = if r.feasible {
-                r.objective
-            } else {
-                f64::INFINITY
-            };
+            let (mut cost, mut used) = (f64::INFINITY, 0);
+            for r in 0..runs as u64 {
+                let report = Runner::new(&problem, a)
+                    .seed(seed + 1000 * r)
+                    .unlimited_generations()
+                    .max_evaluations(part)
+                    .run()
+                    .expect("valid settings");
+                if report.feasible {
+                    cost = cost.min(report.objective);
+                }
+                used += report.evaluations;
+            }
             ok += usize::from(cost <= 1.01 * best);
             costs.push(cost);
-            evaluations.push(r.evaluations);
+            evaluations.push(used);
         }
         costs.sort_by(f64::total_cmp);
         evaluations.sort_unstable();
