@@ -12,14 +12,16 @@
 //!
 //! `--runs K` (default 1) splits each seed's budget into K independent runs of budget / K
 //! evaluations (seeds `seed + 1000 r`, r = 0..K), the best feasible end point taken: restarts
-//! within the same budget, every evaluation counted.
+//! within the same budget, every evaluation counted. `--polish N` (default 0) gives the last N
+//! evaluations of each run to a Nelder–Mead polish from its best point (`Runner::polish`, the
+//! global search gets budget / K − N; the polish's evaluations are counted).
 //!
 //! Every algorithm gets the same evaluation budget (checked between generations, so a run may
 //! overshoot by less than one generation; L-SHADE gets it as its own `max_evaluations`, so its
 //! population shrinks over exactly this budget; PSO-DE's extra DE steps count as evaluations).
 
 use delta_pid::freqspec::LoopSpec;
-use delta_pid::swarm_opt::{AnyAlgorithm, Problem, Runner};
+use delta_pid::swarm_opt::{AnyAlgorithm, NelderMead, Problem, Runner};
 use delta_pid::tuning::{
     BEST_KNOWN, Eq23Pid, FlatPhase, GainBounds, NUM_CONSTRAINTS, SearchScale, TuningProblem,
 };
@@ -30,6 +32,7 @@ fn main() {
     let mut algorithms = "pso-de,pso,de,jde,lshade,cmaes,nelder-mead".to_owned();
     let mut population: Option<usize> = None;
     let mut runs = 1usize;
+    let mut polish = 0usize;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -39,6 +42,7 @@ fn main() {
             "--algorithms" => algorithms = value,
             "--population" => population = Some(value.parse().expect("--population N")),
             "--runs" => runs = value.parse().expect("--runs K"),
+            "--polish" => polish = value.parse().expect("--polish N"),
             other => {
                 eprintln!("unknown argument {other}");
                 std::process::exit(2);
@@ -56,7 +60,7 @@ fn main() {
         "--runs K with 1 <= K <= budget"
     );
     println!(
-        "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each), {seeds} seeds; BEST_KNOWN cost {best:.6}",
+        "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each, the last {polish} a polish), {seeds} seeds; BEST_KNOWN cost {best:.6}",
         budget / runs
     );
     println!();
@@ -70,7 +74,7 @@ fn main() {
             Some(n) => a.with_population(n).expect("a valid population"),
             None => a,
         };
-        let part = budget / runs;
+        let part = budget / runs - polish;
         let a = match a {
             AnyAlgorithm::Lshade(l) => l.with_max_evaluations(part).expect("budget > 0").into(),
             other => other,
@@ -81,12 +85,18 @@ fn main() {
         for seed in 0..seeds {
             let (mut cost, mut used) = (f64::INFINITY, 0);
             for r in 0..runs as u64 {
-                let report = Runner::new(&problem, a)
+                let mut runner = Runner::new(&problem, a)
                     .seed(seed + 1000 * r)
                     .unlimited_generations()
-                    .max_evaluations(part)
-                    .run()
-                    .expect("valid settings");
+                    .max_evaluations(part);
+                if polish > 0 {
+                    runner = runner.polish(
+                        NelderMead::default()
+                            .with_max_evaluations(polish)
+                            .expect("polish > 0"),
+                    );
+                }
+                let report = runner.run().expect("valid settings");
                 if report.feasible {
                     cost = cost.min(report.objective);
                 }
