@@ -33,6 +33,7 @@ fn main() {
     let mut population: Option<usize> = None;
     let mut runs = 1usize;
     let mut polish = 0usize;
+    let mut first_seed = 0u64;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -43,6 +44,7 @@ fn main() {
             "--population" => population = Some(value.parse().expect("--population N")),
             "--runs" => runs = value.parse().expect("--runs K"),
             "--polish" => polish = value.parse().expect("--polish N"),
+            "--first-seed" => first_seed = value.parse().expect("--first-seed S"),
             other => {
                 eprintln!("unknown argument {other}");
                 std::process::exit(2);
@@ -56,11 +58,11 @@ fn main() {
     let mut g = [0.0; NUM_CONSTRAINTS];
     let best = problem.evaluate(&BEST_KNOWN.as_array().map(f64::ln), &mut g);
     assert!(
-        runs >= 1 && budget / runs > 0,
-        "--runs K with 1 <= K <= budget"
+        runs >= 1 && budget / runs > polish,
+        "--runs K and --polish N with budget / K > N"
     );
     println!(
-        "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each, the last {polish} a polish), {seeds} seeds; BEST_KNOWN cost {best:.6}",
+        "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each, the last {polish} a polish), {seeds} seeds from {first_seed}; BEST_KNOWN cost {best:.6}",
         budget / runs
     );
     println!();
@@ -82,7 +84,7 @@ fn main() {
         let mut costs = Vec::new();
         let mut evaluations = Vec::new();
         let mut ok = 0;
-        for seed in 0..seeds {
+        for seed in first_seed..first_seed + seeds {
             let (mut cost, mut used) = (f64::INFINITY, 0);
             for r in 0..runs as u64 {
                 let mut runner = Runner::new(&problem, a)

@@ -303,10 +303,8 @@ pub struct BeyondPaperRow {
 /// and the restarted Nelder–Mead simplex.
 #[must_use]
 pub fn beyond_the_paper_algorithms() -> Vec<AnyAlgorithm> {
-    let jde = match Jde::default().with_population(50) {
-        Ok(j) => j,
-        Err(_) => Jde::default(),
-    };
+    // 50 ≥ jDE's minimum of 4, so the default is never taken.
+    let jde: Jde = Jde::default().with_population(50).unwrap_or_default();
     let mut algorithms = vec![AnyAlgorithm::from(jde)];
     algorithms.extend(
         ["lshade", "cmaes", "nelder-mead"]
