@@ -42,6 +42,17 @@ fn reproduce_writes_the_report_quietly() {
     assert!(stdout.contains("report.md"));
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(report.contains("1 tuning seeds per algorithm"));
+    // Fig. 5: the paper's three rows, then swarm-opt's other algorithms marked beyond the paper.
+    for row in ["| PSO-DE | ", "| PSO | ", "| DE | "] {
+        assert!(report.contains(row), "{row} missing");
+    }
+    for name in ["JDE", "LSHADE", "CMAES", "NELDER-MEAD"] {
+        assert!(
+            report.contains(&format!("| {name} (beyond the paper) | ")),
+            "{name} row missing"
+        );
+    }
+    assert!(report.contains("each with a budget of 2550 evaluations"));
     // The Monte-Carlo section with its runs, figures and the Table VII emulation.
     assert!(report.contains("## Robustness beyond the paper"));
     assert!(report.contains("### Table VII, emulated") && report.contains("not a reproduction"));
