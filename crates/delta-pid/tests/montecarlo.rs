@@ -26,7 +26,10 @@ fn the_same_seed_gives_the_same_study_and_each_run_is_its_own() {
     // Both controllers see the same plants, run by run.
     for i in 0..3 {
         let (r, v) = (&a.runs[i], &a.runs[3 + i]);
-        assert_eq!((r.controller, v.controller), ("robust-pid", "angel-viola"));
+        assert_eq!(
+            (r.controller.as_str(), v.controller.as_str()),
+            ("robust-pid", "angel-viola")
+        );
         assert_eq!((r.index, r.noise_seed), (v.index, v.noise_seed));
         assert_eq!(r.load_mass_kg.to_bits(), v.load_mass_kg.to_bits());
     }

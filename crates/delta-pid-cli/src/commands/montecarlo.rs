@@ -233,7 +233,11 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
 pub(crate) fn write_outputs(study: &Study, dir: &Path) -> Result<Vec<String>, CliError> {
     let csv = dir.join("montecarlo.csv");
     std::fs::write(&csv, runs_csv(study)).map_err(CliError::io(&csv))?;
-    let names: Vec<&str> = study.summaries.iter().map(|s| s.controller).collect();
+    let names: Vec<&str> = study
+        .summaries
+        .iter()
+        .map(|s| s.controller.as_str())
+        .collect();
     box_plot_figure(study, &names, Metric::Rms).write_svg(&dir.join("montecarlo_rms.svg"))?;
     box_plot_figure(study, &names, Metric::Max).write_svg(&dir.join("montecarlo_max.svg"))?;
     Ok(vec![
@@ -334,7 +338,7 @@ pub(crate) fn box_plot_figure(study: &Study, names: &[&str], metric: Metric) -> 
 fn summary_label(s: &ControllerSummary) -> String {
     let failed = s.diverged + s.joint_limit + s.failed;
     if failed == 0 {
-        s.controller.to_owned()
+        s.controller.clone()
     } else {
         format!("{} ({failed} not completed)", s.controller)
     }

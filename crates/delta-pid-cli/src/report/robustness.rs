@@ -34,7 +34,12 @@ pub(crate) fn write_robustness(
 ) -> Result<(Vec<String>, String), CliError> {
     let csv = out.join("robustness_runs.csv");
     std::fs::write(&csv, runs_csv(&b.study)).map_err(CliError::io(&csv))?;
-    let names: Vec<&str> = b.study.summaries.iter().map(|s| s.controller).collect();
+    let names: Vec<&str> = b
+        .study
+        .summaries
+        .iter()
+        .map(|s| s.controller.as_str())
+        .collect();
     box_plot_figure(&b.study, &names, Metric::Rms).write_svg(&out.join("robustness_rms.svg"))?;
     box_plot_figure(&b.study, &names, Metric::Max).write_svg(&out.join("robustness_max.svg"))?;
     let json = out.join("robustness.json");
@@ -68,7 +73,7 @@ fn cell(s: &Stats) -> String {
 }
 
 fn summary_rows(w: &mut String, s: &ControllerSummary) {
-    let label = match s.controller {
+    let label = match s.controller.as_str() {
         "robust-pid" => "robust PID (Eq. 32)",
         "angel-viola" => "method of [2]",
         other => other,

@@ -11,6 +11,10 @@
 //!   the seed. [`MonteCarlo::run`] runs every controller on the same draws (common random
 //!   numbers: the controllers are compared on the same plants), in parallel with the feature
 //!   `rayon` — bit-identical to the serial run, which the tests check.
+//! * [`StudyController`]: any law of the study ([`JointController`]: the paper's PIDs or any
+//!   PID, a FOPID, an ADRC, inside the computed-torque loop) with the label its runs and summary
+//!   carry; labels are the caller's, and must be distinct within a study. A [`Controller`] or a
+//!   [`JointController`] is labelled with its name ([`JointController::name`]).
 //! * [`Study`]: every run's metrics or failure ([`RunOutcome`]: diverged, a joint limit hit,
 //!   another failure — counted, never dropped) and per controller a [`ControllerSummary`]:
 //!   mean, median, 5th, 25th, 75th and 95th percentiles and the worst case of the RMS and maximum errors per
@@ -31,6 +35,31 @@
 //! assert!(x.p5 <= x.median && x.median <= x.p95 && x.p95 <= x.worst);
 //! # Ok::<(), delta_pid::Error>(())
 //! ```
+//!
+//! Any controller, labelled by the caller:
+//!
+//! ```
+//! use delta_pid::control::AdrcReference;
+//! use delta_pid::controllers::{LinearAdrc, StandardPid};
+//! use delta_pid::robustness::{MonteCarlo, StudyController, Uncertainty};
+//! use delta_pid::simulation::{Controller, JointController};
+//! let adrc = JointController::Adrc {
+//!     design: LinearAdrc::new(40.0, 200.0, 1.0)?,
+//!     reference: AdrcReference::Derivatives,
+//! };
+//! let soft = Controller::Standard(StandardPid::with_eq23_filter(1000.0, 1073.7, 0.05)?);
+//! let study = MonteCarlo::new(Uncertainty::default(), 2, 11)?.run(&[
+//!     StudyController::from(Controller::RobustPid),
+//!     StudyController::new("adrc 40/200", adrc),
+//!     StudyController::new("soft pid", soft),
+//! ])?;
+//! let labels: Vec<&str> = study.summaries.iter().map(|s| s.controller.as_str()).collect();
+//! assert_eq!(labels, ["robust-pid", "adrc 40/200", "soft pid"]);
+//! // Two controllers with the same label would make the summary ambiguous: refused.
+//! let twice = [StudyController::new("pid", soft), StudyController::new("pid", Controller::RobustPid)];
+//! assert!(MonteCarlo::new(Uncertainty::default(), 2, 11)?.run(&twice).is_err());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod uncertainty;
 
@@ -38,7 +67,7 @@ use serde::Serialize;
 
 use crate::Error;
 use crate::robot_sim::SimError;
-use crate::simulation::{Controller, Scenario, TrackingMetrics};
+use crate::simulation::{Controller, JointController, Scenario, TrackingMetrics};
 
 pub use uncertainty::{FrictionUncertainty, Interval, STATIC_TO_COULOMB, Sample, Uncertainty};
 
@@ -140,11 +169,16 @@ impl MonteCarlo {
     }
 
     /// One run: the draw `index` with `controller`.
-    fn run_one(&self, controller: &Controller, index: u64) -> Result<RunRecord, Error> {
+    fn run_one(&self, controller: &StudyController, index: u64) -> Result<RunRecord, Error> {
         let sample = self.sample(index)?;
-        let outcome = RunOutcome::from(self.scenario_of(&sample).run(controller));
+        let scenario = self.scenario_of(&sample);
+        // The PIDs through `Scenario::run` (the same bits as before any other law was possible).
+        let outcome = RunOutcome::from(match &controller.controller {
+            JointController::Pid(pid) => scenario.run(pid),
+            other => scenario.run_joint_controller(other),
+        });
         Ok(RunRecord {
-            controller: controller.name(),
+            controller: controller.label.clone(),
             index,
             load_mass_kg: sample.plant.load_mass(),
             backlash_deg: sample.backlash.map(|b| b.gear.width().to_degrees()),
@@ -153,18 +187,39 @@ impl MonteCarlo {
         })
     }
 
-    /// Runs every controller on the same `runs` draws.
+    /// Runs every controller on the same `runs` draws: [`Controller`]s, [`JointController`]s
+    /// (each labelled with its name) or [`StudyController`]s (labelled by the caller).
     ///
     /// # Errors
-    /// A bad draw (see [`MonteCarlo::sample`]) or no controller. A failing *run* is not an error:
-    /// it is recorded in its [`RunOutcome`] and the study goes on.
-    pub fn run(&self, controllers: &[Controller]) -> Result<Study, Error> {
+    /// A bad draw (see [`MonteCarlo::sample`]), no controller, an empty label or two controllers
+    /// with the same label ([`Error::InvalidParameter`] `"controllers"`, the value the index of
+    /// the second). A failing *run* is not an error: it is recorded in its [`RunOutcome`] and the
+    /// study goes on.
+    pub fn run<C: Clone + Into<StudyController>>(&self, controllers: &[C]) -> Result<Study, Error> {
+        let controllers: Vec<StudyController> =
+            controllers.iter().cloned().map(Into::into).collect();
         if controllers.is_empty() {
             return Err(Error::InvalidParameter {
                 name: "controllers",
                 value: 0.0,
                 reason: "need at least one controller",
             });
+        }
+        for (i, c) in controllers.iter().enumerate() {
+            if c.label.trim().is_empty() {
+                return Err(Error::InvalidParameter {
+                    name: "controllers",
+                    value: i as f64,
+                    reason: "a controller's label is empty",
+                });
+            }
+            if controllers[..i].iter().any(|d| d.label == c.label) {
+                return Err(Error::InvalidParameter {
+                    name: "controllers",
+                    value: i as f64,
+                    reason: "two controllers have the same label (label them apart)",
+                });
+            }
         }
         let jobs: Vec<(usize, u64)> = (0..controllers.len())
             .flat_map(|c| (0..self.runs).map(move |i| (c, i)))
@@ -176,7 +231,7 @@ impl MonteCarlo {
             .enumerate()
             .map(|(c, controller)| {
                 let start = c * self.runs as usize;
-                ControllerSummary::of(controller.name(), &runs[start..start + self.runs as usize])
+                ControllerSummary::of(&controller.label, &runs[start..start + self.runs as usize])
             })
             .collect();
         Ok(Study {
@@ -200,6 +255,56 @@ impl MonteCarlo {
             return jobs.par_iter().map(job).collect();
         }
         jobs.iter().map(job).collect()
+    }
+}
+
+/// A controller of a study and its label (what its runs and summary are called).
+///
+/// ```
+/// use delta_pid::robustness::StudyController;
+/// use delta_pid::simulation::Controller;
+/// assert_eq!(StudyController::from(Controller::AngelViola).label(), "angel-viola");
+/// let tuned = StudyController::new("tracking-tuned", Controller::RobustPid);
+/// assert_eq!(tuned.label(), "tracking-tuned");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyController {
+    label: String,
+    controller: JointController,
+}
+
+impl StudyController {
+    /// `controller` (a [`Controller`] or any [`JointController`]) labelled `label`.
+    #[must_use]
+    pub fn new(label: impl Into<String>, controller: impl Into<JointController>) -> Self {
+        Self {
+            label: label.into(),
+            controller: controller.into(),
+        }
+    }
+
+    /// The label.
+    #[must_use]
+    pub fn label(&self) -> &str {
+        &self.label
+    }
+
+    /// The controller.
+    #[must_use]
+    pub fn controller(&self) -> &JointController {
+        &self.controller
+    }
+}
+
+impl From<JointController> for StudyController {
+    fn from(controller: JointController) -> Self {
+        Self::new(controller.name(), controller)
+    }
+}
+
+impl From<Controller> for StudyController {
+    fn from(controller: Controller) -> Self {
+        Self::new(controller.name(), controller)
     }
 }
 
@@ -273,8 +378,8 @@ impl From<&TrackingMetrics> for RunMetrics {
 /// One run of a study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct RunRecord {
-    /// The controller's name ([`Controller::name`]).
-    pub controller: &'static str,
+    /// The controller's label ([`StudyController::label`]).
+    pub controller: String,
     /// The draw's index.
     pub index: u64,
     /// The drawn load mass (kg).
@@ -355,8 +460,8 @@ impl Stats {
 /// The summary of one controller's runs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ControllerSummary {
-    /// The controller's name.
-    pub controller: &'static str,
+    /// The controller's label ([`StudyController::label`]).
+    pub controller: String,
     /// Runs that reached the end.
     pub completed: usize,
     /// Runs that diverged (or reached a state without forward kinematics).
@@ -378,7 +483,7 @@ pub struct ControllerSummary {
 impl ControllerSummary {
     /// The summary of `runs` (all of one controller).
     #[must_use]
-    pub fn of(controller: &'static str, runs: &[RunRecord]) -> Self {
+    pub fn of(controller: &str, runs: &[RunRecord]) -> Self {
         let completed: Vec<&RunMetrics> = runs
             .iter()
             .filter_map(|r| match &r.outcome {
@@ -394,7 +499,7 @@ impl ControllerSummary {
             })
         };
         Self {
-            controller,
+            controller: controller.to_owned(),
             completed: completed.len(),
             diverged: count(|o| matches!(o, RunOutcome::Diverged { .. })),
             joint_limit: count(|o| matches!(o, RunOutcome::JointLimit { .. })),
