@@ -66,6 +66,18 @@ pub(crate) enum CliError {
         /// What was wrong, on one line.
         message: String,
     },
+    /// The controllers file of `montecarlo --config` cannot be read or used (exit code 2).
+    #[error("controllers {}{}: {message}", path.display(), crate::config::location(field.as_deref(), *line))]
+    StudyFile {
+        /// The file.
+        path: PathBuf,
+        /// The field at fault, where known (`controller[2].kp`).
+        field: Option<String>,
+        /// 1-based line, where known.
+        line: Option<usize>,
+        /// What was wrong, on one line.
+        message: String,
+    },
 }
 
 impl From<ConfigError> for CliError {
@@ -83,7 +95,8 @@ impl CliError {
             | Self::Config(_)
             | Self::Usage(_)
             | Self::Limit(_)
-            | Self::Uncertainty { .. } => 2,
+            | Self::Uncertainty { .. }
+            | Self::StudyFile { .. } => 2,
             Self::Failed(_) | Self::Io { .. } | Self::Figure { .. } | Self::Stdout(_) => 1,
         }
     }

@@ -195,5 +195,10 @@ fn bad_uncertainty_sets_are_refused_by_name() {
         MonteCarlo::new(u, 0, 0),
         Err(Error::InvalidParameter { name: "runs", .. })
     ));
-    assert!(MonteCarlo::new(u, 1, 0).unwrap().run(&[]).is_err());
+    assert!(
+        MonteCarlo::new(u, 1, 0)
+            .unwrap()
+            .run::<Controller>(&[])
+            .is_err()
+    );
 }

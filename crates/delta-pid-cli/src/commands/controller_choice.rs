@@ -113,7 +113,11 @@ fn need(value: Option<f64>, flag: &str, family: &str) -> Result<f64, CliError> {
 }
 
 /// The FOPID of the flags; Tf default: 0.1 min(Kp/Ki, Kd/Kp) (eq. 23 in parallel form).
-fn fopid(kp: Option<f64>, tf: Option<f64>, a: &BeyondPidArgs) -> Result<FractionalPid, CliError> {
+pub(crate) fn fopid(
+    kp: Option<f64>,
+    tf: Option<f64>,
+    a: &BeyondPidArgs,
+) -> Result<FractionalPid, CliError> {
     let kp = need(kp, "--kp", "fopid")?;
     let ki = need(a.ki, "--ki", "fopid")?;
     let kd = need(a.kd, "--kd", "fopid")?;
@@ -126,7 +130,7 @@ fn fopid(kp: Option<f64>, tf: Option<f64>, a: &BeyondPidArgs) -> Result<Fraction
     FractionalPid::new(kp, ki, kd, lambda, mu, tf).map_err(flag_error)
 }
 
-fn adrc(a: &BeyondPidArgs) -> Result<LinearAdrc, CliError> {
+pub(crate) fn adrc(a: &BeyondPidArgs) -> Result<LinearAdrc, CliError> {
     let wc = need(a.wc, "--wc", "adrc")?;
     let wo = need(a.wo, "--wo", "adrc")?;
     LinearAdrc::new(wc, wo, a.b0.unwrap_or(1.0)).map_err(flag_error)
@@ -328,7 +332,7 @@ impl SimulateChoice {
     }
 }
 
-fn band(a: &BeyondPidArgs) -> Result<OustaloupBand, CliError> {
+pub(crate) fn band(a: &BeyondPidArgs) -> Result<OustaloupBand, CliError> {
     let Some(text) = &a.oustaloup_band else {
         return Ok(OustaloupBand::DELTA_1KHZ);
     };
@@ -338,6 +342,27 @@ fn band(a: &BeyondPidArgs) -> Result<OustaloupBand, CliError> {
         .map_err(|_| usage(format!("expected WB,WH, got {} numbers", v.len())))?;
     OustaloupBand::new(OustaloupBand::DELTA_1KHZ.order(), wb, wh)
         .map_err(|e| named("--oustaloup-band", e))
+}
+
+/// The FOPID's realisation is accurate inside the band only: the loop's gain crossover (under
+/// `spec`) must be in it.
+pub(crate) fn check_band(
+    spec: &LoopSpec,
+    c: &FractionalPid,
+    band: &OustaloupBand,
+) -> Result<(), CliError> {
+    let r = spec
+        .evaluate(&Series::new(*c, DoubleIntegrator))
+        .map_err(CliError::invalid)?;
+    let wcg = r.gain_crossover;
+    if !(band.omega_b() < wcg && wcg < band.omega_h()) {
+        return Err(CliError::Usage(format!(
+            "--oustaloup-band: [{}, {}] rad/s does not contain the loop's gain crossover {wcg} rad/s",
+            band.omega_b(),
+            band.omega_h()
+        )));
+    }
+    Ok(())
 }
 
 /// `simulate --controller fopid|adrc`: the run to make (`fopid` and `adrc` are the families;
@@ -363,18 +388,7 @@ pub(crate) fn simulate_choice(args: &SimulateArgs) -> Result<Option<SimulateChoi
         Family::Fopid => {
             let c = fopid(kp, tf, a)?;
             let band = band(a)?;
-            // The realisation is accurate inside the band only: the loop's crossover must be in it.
-            let r = spec
-                .evaluate(&Series::new(c, DoubleIntegrator))
-                .map_err(CliError::invalid)?;
-            let wcg = r.gain_crossover;
-            if !(band.omega_b() < wcg && wcg < band.omega_h()) {
-                return Err(CliError::Usage(format!(
-                    "--oustaloup-band: [{}, {}] rad/s does not contain the loop's gain crossover {wcg} rad/s",
-                    band.omega_b(),
-                    band.omega_h()
-                )));
-            }
+            check_band(spec, &c, &band)?;
             Some(SimulateChoice::Joint(JointController::Fopid {
                 gains: c,
                 band,

@@ -5,48 +5,87 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
+use delta_pid::control::AdrcReference;
 use delta_pid::robustness::{
     ControllerSummary, FrictionUncertainty, Interval, MonteCarlo, RunOutcome, Stats, Study,
-    Uncertainty,
+    StudyController, Uncertainty,
 };
-use delta_pid::simulation::Controller;
+use delta_pid::simulation::{Controller, JointController};
 use serde::Deserialize;
 use serde_json::json;
 
 use crate::Output;
+use crate::args::{parallel_pid, parse_list, standard_pid};
+use crate::commands::controller_choice::{self, BeyondPidArgs};
 use crate::config::{field_at, line_of_offset, offset_of_field};
 use crate::error::CliError;
 use crate::report::figure::{Figure, Panel, Reference, Series};
 
-/// A controller of the study.
+/// A controller of the study (`--controller`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum StudyController {
+pub(crate) enum StudyChoice {
     /// The robust PID of eq. 32.
     RobustPid,
     /// The baseline of ref. [2].
     AngelViola,
+    /// Your PID: --kp --ti --td [--tf] (standard form) or --parallel-gains KP,KI,KD,TF.
+    #[value(alias = "pid")]
+    Custom,
+    /// A fractional-order PID: --kp --ki --kd --lambda --mu [--tf] [--oustaloup-band WB,WH].
+    Fopid,
+    /// A linear ADRC in the computed-torque loop: --wc --wo [--b0] [--adrc-reference ...].
+    Adrc,
 }
 
-impl StudyController {
-    fn controller(self) -> Controller {
+impl StudyChoice {
+    fn name(self) -> &'static str {
         match self {
-            Self::RobustPid => Controller::RobustPid,
-            Self::AngelViola => Controller::AngelViola,
+            Self::RobustPid => "robust-pid",
+            Self::AngelViola => "angel-viola",
+            Self::Custom => "custom",
+            Self::Fopid => "fopid",
+            Self::Adrc => "adrc",
         }
+    }
+
+    fn parse(kind: &str) -> Option<Self> {
+        <Self as ValueEnum>::from_str(kind, false).ok()
     }
 }
 
 /// Arguments of `montecarlo`.
 #[derive(Debug, Args)]
 pub(crate) struct MonteCarloArgs {
-    /// The controllers, comma-separated; every one runs on the same draws.
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "robust-pid,angel-viola"
-    )]
-    pub(crate) controller: Vec<StudyController>,
+    /// The controllers, comma-separated; every one runs on the same draws (default, without
+    /// --config: robust-pid,angel-viola). custom, fopid and adrc take the gain flags as
+    /// `simulate` does; more of them, each with its label, go in a --config file.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub(crate) controller: Vec<StudyChoice>,
+    /// Custom standard-form gain Kp (with --ti and --td), or the FOPID's Kp.
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) kp: Option<f64>,
+    /// Custom integral time Ti in s (> 0; `inf` for no integral action).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) ti: Option<f64>,
+    /// Custom derivative time Td in s (>= 0).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) td: Option<f64>,
+    /// Filter time constant Tf in s of the custom PID or the FOPID (default: eq. 23).
+    #[arg(long, allow_hyphen_values = true)]
+    pub(crate) tf: Option<f64>,
+    /// Custom parallel-form gains Kp,Ki,Kd,Tf: C(s) = (Kp + Ki/s + Kd s)/(Tf s + 1).
+    #[arg(long, value_name = "KP,KI,KD,TF", allow_hyphen_values = true)]
+    pub(crate) parallel_gains: Option<String>,
+    /// The FOPID's and the ADRC's parameters (as for `simulate`; --no-ctc is not supported here).
+    #[command(flatten)]
+    pub(crate) beyond: BeyondPidArgs,
+    /// A controllers file (TOML): `[[controller]]` entries, each with `kind` (robust-pid,
+    /// angel-viola, custom, fopid, adrc), an optional `label` (default: the kind) and the kind's
+    /// parameters named as the flags (kp, ti, td, tf, parallel_gains = [KP, KI, KD, TF]; kp, ki,
+    /// kd, lambda, mu, tf, oustaloup_band = [WB, WH]; wc, wo, b0, adrc_reference). They run
+    /// after the --controller ones.
+    #[arg(long, value_name = "FILE.toml")]
+    pub(crate) config: Option<PathBuf>,
     /// Runs per controller.
     #[arg(long, default_value_t = 1000)]
     pub(crate) runs: u64,
@@ -67,6 +106,507 @@ pub(crate) struct MonteCarloArgs {
     /// montecarlo_max.svg) into DIR.
     #[arg(long, value_name = "DIR")]
     pub(crate) out: Option<PathBuf>,
+}
+
+/// The parameters of one controller, from the flags or from a `[[controller]]` entry.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ControllerEntry {
+    kind: String,
+    label: Option<String>,
+    kp: Option<f64>,
+    ti: Option<f64>,
+    td: Option<f64>,
+    tf: Option<f64>,
+    parallel_gains: Option<[f64; 4]>,
+    ki: Option<f64>,
+    kd: Option<f64>,
+    lambda: Option<f64>,
+    mu: Option<f64>,
+    oustaloup_band: Option<[f64; 2]>,
+    wc: Option<f64>,
+    wo: Option<f64>,
+    b0: Option<f64>,
+    adrc_reference: Option<String>,
+}
+
+/// The controllers file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ControllersFile {
+    #[serde(default)]
+    controller: Vec<ControllerEntry>,
+}
+
+impl ControllerEntry {
+    /// The fields given (by their file names).
+    fn given(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        let mut add = |name, set: bool| {
+            if set {
+                v.push(name);
+            }
+        };
+        add("kp", self.kp.is_some());
+        add("ti", self.ti.is_some());
+        add("td", self.td.is_some());
+        add("tf", self.tf.is_some());
+        add("parallel_gains", self.parallel_gains.is_some());
+        add("ki", self.ki.is_some());
+        add("kd", self.kd.is_some());
+        add("lambda", self.lambda.is_some());
+        add("mu", self.mu.is_some());
+        add("oustaloup_band", self.oustaloup_band.is_some());
+        add("wc", self.wc.is_some());
+        add("wo", self.wo.is_some());
+        add("b0", self.b0.is_some());
+        add("adrc_reference", self.adrc_reference.is_some());
+        v
+    }
+}
+
+/// The parameters each kind takes.
+fn allowed(kind: StudyChoice) -> &'static [&'static str] {
+    match kind {
+        StudyChoice::RobustPid | StudyChoice::AngelViola => &[],
+        StudyChoice::Custom => &["kp", "ti", "td", "tf", "parallel_gains"],
+        StudyChoice::Fopid => &["kp", "ki", "kd", "lambda", "mu", "tf", "oustaloup_band"],
+        StudyChoice::Adrc => &["wc", "wo", "b0", "adrc_reference"],
+    }
+}
+
+/// Why an entry is refused.
+#[derive(Debug)]
+enum EntryError {
+    /// A field's value (its file name) and the message.
+    Field(String, String),
+    /// A required field is missing (its file name; `parallel_gains` is the alternative to the
+    /// standard-form gains).
+    Missing(&'static str),
+    /// Another problem.
+    Other(String),
+}
+
+/// The field a flag error names (`--parallel-gains` → `parallel_gains`).
+fn field_of_flag(flag: &str) -> String {
+    flag.trim_start_matches("--").replace('-', "_")
+}
+
+/// Builds the controller of `entry` of kind `kind` with the shared parsers of `simulate`
+/// (`crate::args`, `controller_choice`); errors name the entry's field.
+fn build(kind: StudyChoice, e: &ControllerEntry) -> Result<JointController, EntryError> {
+    if let Some(bad) = e.given().into_iter().find(|f| !allowed(kind).contains(f)) {
+        return Err(EntryError::Field(
+            bad.to_owned(),
+            format!("{bad} does not belong to kind {}", kind.name()),
+        ));
+    }
+    let missing = EntryError::Missing;
+    let flagged = |err: CliError| match err {
+        CliError::Flag { flag, source } => {
+            EntryError::Field(field_of_flag(&flag), source.to_string())
+        }
+        other => EntryError::Other(other.to_string()),
+    };
+    let beyond = BeyondPidArgs {
+        ki: e.ki,
+        kd: e.kd,
+        lambda: e.lambda,
+        mu: e.mu,
+        wc: e.wc,
+        wo: e.wo,
+        b0: e.b0,
+        adrc_reference: None,
+        oustaloup_band: e.oustaloup_band.map(|[a, b]| format!("{a},{b}")),
+        no_ctc: false,
+    };
+    Ok(match kind {
+        StudyChoice::RobustPid => JointController::Pid(Controller::RobustPid),
+        StudyChoice::AngelViola => JointController::Pid(Controller::AngelViola),
+        StudyChoice::Custom => {
+            let standard = e.kp.is_some() || e.ti.is_some() || e.td.is_some() || e.tf.is_some();
+            let pid = match (standard, e.parallel_gains) {
+                (true, Some(_)) => {
+                    return Err(EntryError::Field(
+                        "parallel_gains".into(),
+                        "give either kp, ti, td [, tf] or parallel_gains, not both".into(),
+                    ));
+                }
+                (false, Some(g)) => Controller::Parallel(parallel_pid(g).map_err(flagged)?),
+                (_, None) => {
+                    let kp = e.kp.ok_or(missing("kp"))?;
+                    let ti = e.ti.ok_or(missing("ti"))?;
+                    let td = e.td.ok_or(missing("td"))?;
+                    Controller::Standard(standard_pid(kp, ti, td, e.tf).map_err(flagged)?)
+                }
+            };
+            JointController::Pid(pid)
+        }
+        StudyChoice::Fopid => {
+            for (f, v) in [
+                ("kp", e.kp),
+                ("ki", e.ki),
+                ("kd", e.kd),
+                ("lambda", e.lambda),
+                ("mu", e.mu),
+            ] {
+                if v.is_none() {
+                    return Err(missing(f));
+                }
+            }
+            let gains = controller_choice::fopid(e.kp, e.tf, &beyond).map_err(flagged)?;
+            let band = controller_choice::band(&beyond).map_err(flagged)?;
+            let spec = crate::config::Config::default().spec;
+            controller_choice::check_band(&spec, &gains, &band)
+                .map_err(|err| EntryError::Field("oustaloup_band".into(), err.to_string()))?;
+            JointController::Fopid { gains, band }
+        }
+        StudyChoice::Adrc => {
+            for (f, v) in [("wc", e.wc), ("wo", e.wo)] {
+                if v.is_none() {
+                    return Err(missing(f));
+                }
+            }
+            let design = controller_choice::adrc(&beyond).map_err(flagged)?;
+            let reference = match e.adrc_reference.as_deref() {
+                None | Some("position") => AdrcReference::Position,
+                Some("derivatives") => AdrcReference::Derivatives,
+                Some(other) => {
+                    return Err(EntryError::Field(
+                        "adrc_reference".into(),
+                        format!("'{other}': expected position or derivatives"),
+                    ));
+                }
+            };
+            JointController::Adrc { design, reference }
+        }
+    })
+}
+
+/// The `--controller` list with the gain flags.
+fn flag_controllers(args: &MonteCarloArgs) -> Result<Vec<StudyController>, CliError> {
+    let a = &args.beyond;
+    if a.no_ctc {
+        return Err(CliError::Usage(
+            "montecarlo runs the ADRC in the computed-torque loop only (no --no-ctc)".into(),
+        ));
+    }
+    let has = |k| args.controller.contains(&k);
+    for (i, c) in args.controller.iter().enumerate() {
+        if args.controller[..i].contains(c) {
+            return Err(CliError::Usage(format!(
+                "--controller lists {} twice (label more of a kind apart in a --config file)",
+                c.name()
+            )));
+        }
+    }
+    if has(StudyChoice::Custom) && has(StudyChoice::Fopid) {
+        return Err(CliError::Usage(
+            "--controller custom and fopid would share --kp and --tf: put one of them in a              --config file"
+                .into(),
+        ));
+    }
+    let parallel_gains = match &args.parallel_gains {
+        None => None,
+        Some(text) => {
+            let usage = |m: String| CliError::Usage(format!("--parallel-gains: {m}"));
+            let v = parse_list(text).map_err(usage)?;
+            Some(<[f64; 4]>::try_from(v.as_slice()).map_err(|_| {
+                usage(format!(
+                    "expected four comma-separated numbers, got {}",
+                    v.len()
+                ))
+            })?)
+        }
+    };
+    let adrc_reference = a.adrc_reference.map(|r| {
+        match r {
+            controller_choice::ReferenceChoice::Position => "position",
+            controller_choice::ReferenceChoice::Derivatives => "derivatives",
+        }
+        .to_owned()
+    });
+    let band = match &a.oustaloup_band {
+        None => None,
+        Some(_) => {
+            let b = controller_choice::band(a)?;
+            Some([b.omega_b(), b.omega_h()])
+        }
+    };
+    // Every flag must belong to a listed kind.
+    let flags: [(&str, bool, &[StudyChoice]); 14] = [
+        (
+            "--kp",
+            args.kp.is_some(),
+            &[StudyChoice::Custom, StudyChoice::Fopid],
+        ),
+        ("--ti", args.ti.is_some(), &[StudyChoice::Custom]),
+        ("--td", args.td.is_some(), &[StudyChoice::Custom]),
+        (
+            "--tf",
+            args.tf.is_some(),
+            &[StudyChoice::Custom, StudyChoice::Fopid],
+        ),
+        (
+            "--parallel-gains",
+            parallel_gains.is_some(),
+            &[StudyChoice::Custom],
+        ),
+        ("--ki", a.ki.is_some(), &[StudyChoice::Fopid]),
+        ("--kd", a.kd.is_some(), &[StudyChoice::Fopid]),
+        ("--lambda", a.lambda.is_some(), &[StudyChoice::Fopid]),
+        ("--mu", a.mu.is_some(), &[StudyChoice::Fopid]),
+        ("--oustaloup-band", band.is_some(), &[StudyChoice::Fopid]),
+        ("--wc", a.wc.is_some(), &[StudyChoice::Adrc]),
+        ("--wo", a.wo.is_some(), &[StudyChoice::Adrc]),
+        ("--b0", a.b0.is_some(), &[StudyChoice::Adrc]),
+        (
+            "--adrc-reference",
+            adrc_reference.is_some(),
+            &[StudyChoice::Adrc],
+        ),
+    ];
+    for (flag, given, kinds) in flags {
+        if given && !kinds.iter().any(|k| has(*k)) {
+            let names: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+            return Err(CliError::Usage(format!(
+                "{flag} needs --controller {}",
+                names.join(" or ")
+            )));
+        }
+    }
+    let mut out = Vec::new();
+    for &kind in &args.controller {
+        let pick = |v: Option<f64>, k: &[StudyChoice]| if k.contains(&kind) { v } else { None };
+        let pid = [StudyChoice::Custom];
+        let both = [StudyChoice::Custom, StudyChoice::Fopid];
+        let fo = [StudyChoice::Fopid];
+        let ad = [StudyChoice::Adrc];
+        let entry = ControllerEntry {
+            kind: kind.name().to_owned(),
+            label: None,
+            kp: pick(args.kp, &both),
+            ti: pick(args.ti, &pid),
+            td: pick(args.td, &pid),
+            tf: pick(args.tf, &both),
+            parallel_gains: parallel_gains.filter(|_| kind == StudyChoice::Custom),
+            ki: pick(a.ki, &fo),
+            kd: pick(a.kd, &fo),
+            lambda: pick(a.lambda, &fo),
+            mu: pick(a.mu, &fo),
+            oustaloup_band: band.filter(|_| kind == StudyChoice::Fopid),
+            wc: pick(a.wc, &ad),
+            wo: pick(a.wo, &ad),
+            b0: pick(a.b0, &ad),
+            adrc_reference: adrc_reference.clone().filter(|_| kind == StudyChoice::Adrc),
+        };
+        let controller = build(kind, &entry).map_err(|err| match err {
+            EntryError::Field(f, message) => {
+                CliError::Usage(format!("--{}: {message}", f.replace('_', "-")))
+            }
+            EntryError::Missing("kp" | "ti" | "td") if kind == StudyChoice::Custom => {
+                CliError::Usage(
+                    "--controller custom needs --kp, --ti and --td, or --parallel-gains \
+                     KP,KI,KD,TF"
+                        .into(),
+                )
+            }
+            EntryError::Missing(f) => CliError::Usage(format!(
+                "--controller {} needs --{}",
+                kind.name(),
+                f.replace('_', "-")
+            )),
+            EntryError::Other(message) => CliError::Usage(message),
+        })?;
+        out.push(StudyController::new(kind.name(), controller));
+    }
+    Ok(out)
+}
+
+/// Parses a controllers file's text; errors name the entry's field and its line.
+fn parse_controllers(text: &str, path: &Path) -> Result<Vec<StudyController>, CliError> {
+    let doc = toml_edit::ImDocument::parse(text).ok();
+    let fail =
+        |field: Option<String>, offset: Option<usize>, message: String| CliError::StudyFile {
+            path: path.to_path_buf(),
+            field,
+            line: offset.map(|o| line_of_offset(text, o)),
+            message,
+        };
+    let file: ControllersFile = toml::from_str(text).map_err(|e| {
+        let offset = e.span().map(|s| s.start);
+        // Inside entry i: its key, named `controller[i].key`.
+        let in_entry = |doc: &toml_edit::ImDocument<&str>, o: usize| {
+            let tables = doc.get("controller")?.as_array_of_tables()?;
+            tables
+                .iter()
+                .enumerate()
+                .find_map(|(i, t)| field_at(t, o, &format!("controller[{}]", i + 1)))
+        };
+        let field = match (&doc, offset) {
+            (Some(doc), Some(o)) => in_entry(doc, o).or_else(|| field_at(doc.as_table(), o, "")),
+            _ => None,
+        };
+        let message = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+        fail(field, offset, message)
+    })?;
+    if file.controller.is_empty() {
+        return Err(fail(
+            Some("controller".into()),
+            None,
+            "no [[controller]] entry".into(),
+        ));
+    }
+    // Where entry i (or its key) is written.
+    let tables = doc
+        .as_ref()
+        .and_then(|d| d.get("controller"))
+        .and_then(|c| c.as_array_of_tables());
+    let offset_in = |i: usize, key: Option<&str>| {
+        let table = tables?.get(i)?;
+        key.and_then(|k| offset_of_field(table, k))
+            .or_else(|| offset_of_field(table, "kind"))
+            .or_else(|| {
+                table
+                    .iter()
+                    .next()
+                    .and_then(|(k, _)| offset_of_field(table, k))
+            })
+    };
+    let mut out: Vec<StudyController> = Vec::new();
+    for (i, entry) in file.controller.iter().enumerate() {
+        let name = |f: Option<&str>| match f {
+            Some(f) => format!("controller[{}].{f}", i + 1),
+            None => format!("controller[{}]", i + 1),
+        };
+        let Some(kind) = StudyChoice::parse(&entry.kind) else {
+            return Err(fail(
+                Some(name(Some("kind"))),
+                offset_in(i, Some("kind")),
+                format!(
+                    "'{}': expected robust-pid, angel-viola, custom, fopid or adrc",
+                    entry.kind
+                ),
+            ));
+        };
+        let controller = build(kind, entry).map_err(|err| match err {
+            EntryError::Field(f, message) => {
+                fail(Some(name(Some(&f))), offset_in(i, Some(&f)), message)
+            }
+            EntryError::Missing(f) => fail(
+                Some(name(None)),
+                offset_in(i, None),
+                if kind == StudyChoice::Custom {
+                    "kind custom needs kp, ti and td, or parallel_gains".to_owned()
+                } else {
+                    format!("kind {} needs {f}", kind.name())
+                },
+            ),
+            EntryError::Other(message) => fail(Some(name(None)), offset_in(i, None), message),
+        })?;
+        let label = entry
+            .label
+            .clone()
+            .unwrap_or_else(|| kind.name().to_owned());
+        if label.trim().is_empty() {
+            return Err(fail(
+                Some(name(Some("label"))),
+                offset_in(i, Some("label")),
+                "empty label".into(),
+            ));
+        }
+        out.push(StudyController::new(label, controller));
+    }
+    Ok(out)
+}
+
+/// Reads `--config FILE`.
+fn load_controllers(path: &Path) -> Result<Vec<StudyController>, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::StudyFile {
+        path: path.to_path_buf(),
+        field: None,
+        line: None,
+        message: e.to_string(),
+    })?;
+    parse_controllers(&text, path)
+}
+
+/// The study's controllers: the `--controller` list, then the file's entries; by default the
+/// paper's two. Labels must be distinct.
+fn controllers(args: &MonteCarloArgs) -> Result<Vec<StudyController>, CliError> {
+    let mut out = flag_controllers(args)?;
+    let from_flags = out.len();
+    if let Some(path) = &args.config {
+        let file = load_controllers(path)?;
+        for (i, c) in file.into_iter().enumerate() {
+            if let Some(j) = out.iter().position(|d| d.label() == c.label()) {
+                let first = if j < from_flags {
+                    format!("--controller {}", out[j].label())
+                } else {
+                    format!("controller[{}]", j - from_flags + 1)
+                };
+                let text = std::fs::read_to_string(path).unwrap_or_default();
+                let line = toml_edit::ImDocument::parse(text.as_str())
+                    .ok()
+                    .and_then(|d| {
+                        let t = d.get("controller")?.as_array_of_tables()?.get(i)?;
+                        offset_of_field(t, "label").or_else(|| offset_of_field(t, "kind"))
+                    })
+                    .map(|o| line_of_offset(&text, o));
+                return Err(CliError::StudyFile {
+                    path: path.clone(),
+                    field: Some(format!("controller[{}].label", i + 1)),
+                    line,
+                    message: format!(
+                        "label '{}' is already used by {first}: give each controller its own",
+                        c.label()
+                    ),
+                });
+            }
+            out.push(c);
+        }
+    } else if out.is_empty() {
+        out = vec![
+            StudyController::from(Controller::RobustPid),
+            StudyController::from(Controller::AngelViola),
+        ];
+    }
+    Ok(out)
+}
+
+/// One line describing a controller (text report and JSON).
+fn describe(c: &StudyController) -> String {
+    match c.controller() {
+        JointController::Pid(pid) => {
+            let g = pid.gains();
+            format!(
+                "PID parallel Kp = {}, Ki = {}, Kd = {}, Tf = {}",
+                g.kp(),
+                g.ki(),
+                g.kd(),
+                g.tf()
+            )
+        }
+        JointController::Fopid { gains: f, band } => format!(
+            "FOPID Kp = {}, Ki = {}, Kd = {}, lambda = {}, mu = {}, Tf = {} (Oustaloup N = {} on [{}, {}] rad/s)",
+            f.kp(),
+            f.ki(),
+            f.kd(),
+            f.lambda(),
+            f.mu(),
+            f.tf(),
+            band.order(),
+            band.omega_b(),
+            band.omega_h()
+        ),
+        JointController::Adrc { design, reference } => format!(
+            "ADRC wc = {}, wo = {}, b0 = {}, reference {reference:?}, in the CTC loop",
+            design.omega_c(),
+            design.omega_o(),
+            design.b0()
+        ),
+        other => other.name().to_owned(),
+    }
 }
 
 /// The uncertainty file: flat keys, each with its unit in the name.
@@ -202,10 +742,7 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
             source: e,
         })?
         .with_parallel(!args.serial);
-    let controllers: Vec<Controller> = args.controller.iter().map(|c| c.controller()).collect();
-    if controllers.is_empty() {
-        return Err(CliError::Usage("--controller needs at least one".into()));
-    }
+    let controllers = controllers(args)?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(CliError::io(dir))?;
     }
@@ -216,8 +753,17 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
     if let Some(dir) = &args.out {
         written = write_outputs(&study, dir)?;
     }
+    let described: Vec<(String, String)> = controllers
+        .iter()
+        .map(|c| (c.label().to_owned(), describe(c)))
+        .collect();
     if args.json {
+        let list: Vec<serde_json::Value> = described
+            .iter()
+            .map(|(label, d)| json!({"label": label, "controller": d}))
+            .collect();
         let value = json!({
+            "controllers": list,
             "runs_per_controller": study.runs_per_controller,
             "seed": study.seed,
             "uncertainty": study.uncertainty,
@@ -226,7 +772,7 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
         });
         return Ok(format!("{value}\n"));
     }
-    Ok(text_report(&study, wall, &written))
+    Ok(text_report(&study, &described, wall, &written))
 }
 
 /// Writes the CSV and the box plots; returns the file names.
@@ -364,7 +910,12 @@ fn box_of(panel: Panel, c: usize, s: &Stats, label: &str) -> Panel {
 }
 
 /// The readable table.
-fn text_report(study: &Study, wall: f64, written: &[String]) -> String {
+fn text_report(
+    study: &Study,
+    described: &[(String, String)],
+    wall: f64,
+    written: &[String],
+) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -377,6 +928,9 @@ fn text_report(study: &Study, wall: f64, written: &[String]) -> String {
             "\n{}: {} completed, {} diverged, {} hit a joint limit, {} failed",
             s.controller, s.completed, s.diverged, s.joint_limit, s.failed
         );
+        if let Some((_, d)) = described.iter().find(|(l, _)| *l == s.controller) {
+            let _ = writeln!(out, "  {d}");
+        }
         let _ = writeln!(
             out,
             "  {:<14} {:>8} {:>8} {:>8} {:>8} {:>8}",
