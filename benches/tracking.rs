@@ -8,8 +8,19 @@
 //!   per scenario and shared by its runs) — the closed loop itself;
 //! * `tracking/run/robustness_robust_pid_plant_effects`: Table VI inputs plus gear backlash
 //!   ([`GearedJoint::ASSUMED`]), joint friction and a 16-bit encoder — every plant effect but the
-//!   computation delay and the torque rate limit: with backlash the delay makes the eq. 32 loop
-//!   diverge (≈ 1.1 s), and so does a 10 kN·m/s rate limit under the Table VI inputs (8.12 s);
+//!   computation delay and the torque rate limit, which that geared loop does not survive;
+//! * `tracking/run/robustness_robust_pid_every_effect`: every effect on — backlash with a motor
+//!   inertia of 0.03 kg·m² (instead of [`GearedJoint::ASSUMED`]'s 0.01), friction, a 16-bit
+//!   encoder, one period of computation delay and a 20 kN·m/s torque rate limit. Why 0.03: with
+//!   the delay the assumed gear's loop diverges (t ≈ 1.13 s), and so does the same gear without
+//!   play (1.13 s): it is the two-inertia drive's resonance (√(k(1/Jm + 1/JL)) ≈ 300 rad/s with
+//!   Jm = 0.01, where the delay costs ωT ≈ 17° more phase), not the dead zone and not a bug — the
+//!   rigid plant with the same delay tracks (0.89 mm RMS x), and scaling Eq. 32's gains down to
+//!   0.5 does not save it; Jm = 0.015 diverges, 0.02 barely holds (125 mm RMS z), 0.03 tracks
+//!   (1.27, 1.02, 1.85 mm). A rate limit below the geared loop's own slew (28.9 kN·m/s peak
+//!   under Table VI, 12.8 for the rigid plant) makes the Jm = 0.01 loop diverge (20 kN·m/s at
+//!   8.5 s) while the rigid one tracks even at 2 kN·m/s. Measured with
+//!   `cargo run -p delta-pid --example geared_stability`;
 //! * `tracking/montecarlo/one_run`: one run of a Monte-Carlo study over the default uncertainty
 //!   (drawing the plant, building its scenario, the run with backlash and friction), serial;
 //! * `tracking/setup/table_iii`: preparing a scenario (validating Table III every 1 ms and
@@ -24,8 +35,8 @@ use delta_pid::control::AdrcReference;
 use delta_pid::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
 use delta_pid::robustness::{MonteCarlo, Uncertainty};
 use delta_pid::simulation::{
-    Controller, EncoderQuantisation, GearedJoint, JointController, JointFriction, Scenario,
-    StribeckFriction, Timing,
+    Controller, EncoderQuantisation, GearBacklash, GearedJoint, JointController, JointFriction,
+    Scenario, StribeckFriction, Timing, TorqueRateLimit,
 };
 
 fn run(c: &mut Criterion) {
@@ -66,6 +77,21 @@ fn run(c: &mut Criterion) {
                     StribeckFriction::ASSUMED_SERVO,
                 )))
                 .with_encoder(Some(EncoderQuantisation::new(1 << 16).expect("valid"))),
+            Controller::RobustPid,
+        ),
+        (
+            "robustness_robust_pid_every_effect",
+            Scenario::robustness()
+                .with_backlash(Some(GearedJoint {
+                    gear: GearBacklash::ASSUMED_GEARHEAD,
+                    motor_inertia: 0.03,
+                }))
+                .with_friction(Some(JointFriction::uniform(
+                    StribeckFriction::ASSUMED_SERVO,
+                )))
+                .with_encoder(Some(EncoderQuantisation::new(1 << 16).expect("valid")))
+                .with_computation_delay(true)
+                .with_torque_rate_limit(Some(TorqueRateLimit::uniform(2e4).expect("valid"))),
             Controller::RobustPid,
         ),
     ];

@@ -92,6 +92,23 @@ fn main() -> Result<(), delta_pid::Error> {
             outcome(&s, &scaled(k)?)
         );
     }
+    println!("## the torque's slew without a rate limit, Table VI inputs (max |dtau/dt|, N·m/s)");
+    let geared_vi = robust
+        .clone()
+        .with_backlash(Some(GearedJoint::ASSUMED))
+        .with_friction(friction);
+    for (name, s) in [
+        ("rigid", robust.clone()),
+        ("backlash + friction", geared_vi),
+    ] {
+        let run = s.with_series(true).run(&Controller::RobustPid)?;
+        let rows = run.series.as_ref().map_or(&[][..], |t| t.rows());
+        let slew = rows
+            .windows(2)
+            .map(|w| (w[1].torque - w[0].torque).amax() / (w[1].time - w[0].time))
+            .fold(0.0, f64::max);
+        println!("{name}: {slew:.0}");
+    }
     println!("## torque rate limit, Table VI inputs, backlash + friction");
     for rate in [2e3, 5e3, 1e4, 2e4, 5e4, 1e5] {
         let limit = Some(TorqueRateLimit::uniform(rate)?);

@@ -575,7 +575,7 @@ fn controllers(args: &MonteCarloArgs) -> Result<Vec<StudyController>, CliError> 
 }
 
 /// One line describing a controller (text report and JSON).
-fn describe(c: &StudyController) -> String {
+pub(crate) fn describe(c: &StudyController) -> String {
     match c.controller() {
         JointController::Pid(pid) => {
             let g = pid.gains();

@@ -94,6 +94,9 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         bar.set_message(msg);
     };
     let started = std::time::Instant::now();
+    // What the later sections hand to the Monte-Carlo study.
+    let mut tracking_tuned = None;
+    let mut beyond_rows = None;
     let result = plan.run(&mut on_stage);
     let written = result
         .map_err(|e| match e {
@@ -125,7 +128,7 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         })
         .and_then(|mut files| {
             bar.set_message("beyond the paper: tuning for tracking, Pareto front");
-            beyond_the_paper(&config, staged.path(), &mut files)?;
+            tracking_tuned = beyond_the_paper(&config, staged.path(), &mut files)?;
             Ok(files)
         });
     let written = written.and_then(|mut files| {
@@ -140,15 +143,60 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
             )
             .map_err(CliError::failed)?;
             files.extend(crate::report::beyond_pid::write(&rows, staged.path())?);
+            beyond_rows = Some(rows);
         }
         Ok(files)
     });
     let written = written.and_then(|mut files| {
         if mc_runs > 0 {
+            use delta_pid::robustness::StudyController;
+            use delta_pid::simulation::Controller;
+            let mut extra = Vec::new();
+            if let Some(gains) = tracking_tuned {
+                extra.push(StudyController::new(
+                    "tracking-tuned-pid",
+                    Controller::Standard(gains),
+                ));
+            }
+            let note = match &beyond_rows {
+                Some(rows) => {
+                    extra.extend(crate::report::robustness::beyond_pid_controllers(rows));
+                    "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s; the FOPID \
+                     and the ADRC are the flat-phase ones of beyond-pid.md."
+                }
+                None => {
+                    "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s. The \
+                     flat-phase FOPID and ADRC of the beyond-PID comparison are computed only \
+                     with `reproduce --beyond-pid`, which adds them to this study."
+                }
+            };
+            let all: Vec<StudyController> = [
+                StudyController::from(Controller::RobustPid),
+                StudyController::from(Controller::AngelViola),
+            ]
+            .into_iter()
+            .chain(extra.iter().cloned())
+            .collect();
+            let described: Vec<(String, String)> = all
+                .iter()
+                .map(|c| {
+                    (
+                        c.label().to_owned(),
+                        crate::commands::montecarlo::describe(c),
+                    )
+                })
+                .collect();
             bar.set_message(format!(
-                "robustness beyond the paper: 2 x {mc_runs} Monte-Carlo runs, Table VII emulation"
+                "robustness beyond the paper: {} x {mc_runs} Monte-Carlo runs, Table VII emulation",
+                all.len()
             ));
-            files.extend(crate::report::robustness::append(staged.path(), mc_runs)?);
+            files.extend(crate::report::robustness::append(
+                staged.path(),
+                mc_runs,
+                extra,
+                &described,
+                note,
+            )?);
         }
         Ok(files)
     });
@@ -188,11 +236,12 @@ pub(crate) fn config(args: &ConfigArgs) -> Output {
 /// The section "Beyond the paper: tuning for tracking" (issue 9): runs the facade's
 /// [`TrackingStudyPlan`] with this file's specs, box, robot and optimizer, writes its files and
 /// appends its markdown to `report.md` (after the paper's sections, which stay as they are).
+/// Returns the tracking-tuned gains (for the Monte-Carlo section).
 fn beyond_the_paper(
     config: &Config,
     out: &std::path::Path,
     files: &mut Vec<String>,
-) -> Result<(), CliError> {
+) -> Result<Option<delta_pid::controllers::StandardPid>, CliError> {
     use delta_pid::reproduction::tracking::{STUDY_LOAD_KG, TrackingStudyPlan};
     use delta_pid::simulation::ScenarioKind;
     use std::io::Write as _;
@@ -230,5 +279,5 @@ fn beyond_the_paper(
         .and_then(|mut f| f.write_all(md.as_bytes()))
         .map_err(CliError::io(&report))?;
     files.extend(extra);
-    Ok(())
+    Ok(study.controller("tracking_tuned").map(|c| c.gains))
 }

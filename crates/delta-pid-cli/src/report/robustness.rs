@@ -1,30 +1,95 @@
-//! `reproduce`'s section "Robustness beyond the paper": the Monte-Carlo study of Eq. 32 and [2]
-//! (CSV of every run, SVG box plots, JSON) and the Table VII emulation, as markdown appended to
+//! `reproduce`'s section "Robustness beyond the paper": the Monte-Carlo study of Eq. 32, [2], the
+//! tracking-tuned PID and (with `--beyond-pid`) the flat-phase FOPID and ADRC (CSV of every run,
+//! SVG box plots, JSON) and the Table VII emulation, as markdown appended to
 //! `report.md`. Nothing here computes a number: they come from `delta_pid::reproduction`'s
 //! [`BeyondThePaper`].
 
 use std::fmt::Write as _;
 use std::path::Path;
 
+use delta_pid::control::AdrcReference;
+use delta_pid::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
+use delta_pid::reproduction::beyond_pid::BeyondPidRow;
 use delta_pid::reproduction::{BeyondThePaper, RobustnessPlan};
-use delta_pid::robustness::{ControllerSummary, Stats};
+use delta_pid::robustness::{ControllerSummary, Stats, StudyController};
+use delta_pid::simulation::JointController;
 
 use crate::commands::montecarlo::{Metric, box_plot_figure, runs_csv};
 use crate::error::CliError;
 
-/// Runs the section (`runs` Monte-Carlo runs per controller), writes its files into `out` and
-/// appends it to `out/report.md`; returns the names of the files written.
-pub(crate) fn append(out: &Path, runs: u64) -> Result<Vec<String>, CliError> {
+/// Runs the section (`runs` Monte-Carlo runs per controller: Eq. 32, [2], then `extra`, each
+/// described in `described` by label), writes its files into `out` and appends it to
+/// `out/report.md` with `note` after the controllers' list; returns the names of the files
+/// written.
+pub(crate) fn append(
+    out: &Path,
+    runs: u64,
+    extra: Vec<StudyController>,
+    described: &[(String, String)],
+    note: &str,
+) -> Result<Vec<String>, CliError> {
     let plan = RobustnessPlan::paper_sized()
         .with_runs(runs)
-        .map_err(CliError::invalid)?;
+        .map_err(CliError::invalid)?
+        .with_controllers(extra);
     let b = plan.run().map_err(CliError::failed)?;
-    let (files, markdown) = write_robustness(&b, out)?;
+    let (files, mut markdown) = write_robustness(&b, out)?;
+    // The controllers' parameters and the note, after the section's first paragraph.
+    let mut list = String::from("Controllers (label: parameters):\n\n");
+    for (label, d) in described {
+        let _ = writeln!(list, "- `{label}`: {d}");
+    }
+    if !note.is_empty() {
+        let _ = writeln!(list, "\n{note}");
+    }
+    list.push('\n');
+    if let Some(at) = markdown.find("| controller | runs completed") {
+        markdown.insert_str(at, &list);
+    }
     let report = out.join("report.md");
     let mut text = std::fs::read_to_string(&report).map_err(CliError::io(&report))?;
     text.push_str(&markdown);
     std::fs::write(&report, text).map_err(CliError::io(&report))?;
     Ok(files)
+}
+
+/// The flat-phase FOPID and ADRC of the beyond-PID comparison's rows (`reproduce --beyond-pid`),
+/// labelled `fopid-flat-phase` and `adrc-flat-phase` (the first flat-phase ADRC row; its
+/// reference terms as its label says), with their descriptions.
+pub(crate) fn beyond_pid_controllers(rows: &[BeyondPidRow]) -> Vec<StudyController> {
+    let param =
+        |r: &BeyondPidRow, k: &str| r.parameters.iter().find(|(n, _)| *n == k).map(|(_, v)| *v);
+    let mut out = Vec::new();
+    let fopid = rows.iter().find_map(|r| {
+        let gains = FractionalPid::new(
+            param(r, "kp")?,
+            param(r, "ki")?,
+            param(r, "kd")?,
+            param(r, "lambda")?,
+            param(r, "mu")?,
+            param(r, "tf")?,
+        )
+        .ok()?;
+        Some(JointController::Fopid {
+            gains,
+            band: OustaloupBand::DELTA_1KHZ,
+        })
+    });
+    out.extend(fopid.map(|c| StudyController::new("fopid-flat-phase", c)));
+    let adrc = rows
+        .iter()
+        .filter(|r| r.label.contains("flat-phase"))
+        .find_map(|r| {
+            let design = LinearAdrc::new(param(r, "wc")?, param(r, "wo")?, param(r, "b0")?).ok()?;
+            let reference = if r.label.contains("r''") {
+                AdrcReference::Derivatives
+            } else {
+                AdrcReference::Position
+            };
+            Some(JointController::Adrc { design, reference })
+        });
+    out.extend(adrc.map(|c| StudyController::new("adrc-flat-phase", c)));
+    out
 }
 
 /// Writes the section's files into `out` and returns their names and the markdown section.
@@ -76,6 +141,7 @@ fn summary_rows(w: &mut String, s: &ControllerSummary) {
     let label = match s.controller.as_str() {
         "robust-pid" => "robust PID (Eq. 32)",
         "angel-viola" => "method of [2]",
+        "tracking-tuned-pid" => "tracking-tuned PID",
         other => other,
     };
     for (what, stats) in [("RMS", &s.rms_position_mm), ("max", &s.max_position_mm)] {
@@ -98,12 +164,13 @@ fn section(b: &BeyondThePaper) -> String {
     let _ = writeln!(
         w,
         "Not in the paper: its robustness claim (Table VI) rests on one noise seed and nominal \
-         masses (its Table V is missing). Here Eq. 32 and the method of [2] run on the same {} \
-         plants each (seed {}), drawn independently (`delta_pid::robustness`): link masses \
+         masses (its Table V is missing). Here Eq. 32, the method of [2] and the controllers \
+         listed below run on the same {} plants each (seed {}), drawn independently (`delta_pid::robustness`): link masses \
          ±{} %, motor inertia ±{} %, load {}–{} kg, {}, {}, geometry ±{} mm on R, r, L1, L2 (the \
          controller keeps the nominal model and geometry), a fresh Table VI noise seed per run, \
          Table VI disturbance. These ranges are assumptions, not the robot's tolerances. \
-         `delta-pid montecarlo` runs the same study.\n",
+         `delta-pid montecarlo` runs the same study (`--controller` and `--config` for other \
+         controllers).\n",
         st.runs_per_controller,
         st.seed,
         u.mass_percent,

@@ -1,4 +1,6 @@
-//! Beyond the paper: the Monte-Carlo robustness of Eq. 32 and of \[2\] over an uncertainty set of
+//! Beyond the paper: the Monte-Carlo robustness of Eq. 32, of \[2\] and of any other controller
+//! given ([`RobustnessPlan::with_controllers`]: the reproduction adds the tracking-tuned PID and,
+//! when computed, the FOPID and the ADRC of the beyond-PID comparison) over an uncertainty set of
 //! plants, and an emulation of the experiments of Table VII (a plant with gear backlash and
 //! friction, 0.1 and 0.3 kg loads) beside the paper's measured numbers.
 //!
@@ -13,7 +15,7 @@ use serde::Serialize;
 use crate::Error;
 use crate::dynamics::DeltaParameters;
 use crate::robot_sim::{JointFriction, StribeckFriction};
-use crate::robustness::{MonteCarlo, RunMetrics, Study, Uncertainty};
+use crate::robustness::{MonteCarlo, RunMetrics, Study, StudyController, Uncertainty};
 use crate::simulation::{Controller, GearedJoint, PublishedRms, Scenario};
 
 /// Table VII, experiment with a 0.1 kg load (RMS position x, y, z in mm; joints in degrees).
@@ -40,6 +42,7 @@ pub struct RobustnessPlan {
     runs: u64,
     seed: u64,
     uncertainty: Uncertainty,
+    extra: Vec<StudyController>,
 }
 
 /// One row of the Table VII emulation.
@@ -56,7 +59,7 @@ pub struct TableViiRow {
 /// The results of [`RobustnessPlan::run`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct BeyondThePaper {
-    /// Eq. 32 and \[2\] on the same draws.
+    /// Eq. 32, \[2\] and the plan's other controllers, on the same draws.
     pub study: Study,
     /// 0.1 and 0.3 kg with backlash and friction, beside Table VII.
     pub table_vii: Vec<TableViiRow>,
@@ -80,6 +83,7 @@ impl RobustnessPlan {
             runs: DEFAULT_MONTE_CARLO_RUNS,
             seed: DEFAULT_MONTE_CARLO_SEED,
             uncertainty: Uncertainty::default(),
+            extra: Vec::new(),
         }
     }
 
@@ -119,8 +123,27 @@ impl RobustnessPlan {
         self.runs
     }
 
-    /// The Monte-Carlo study of Eq. 32 and \[2\] (on rayon's pool with the feature `rayon`) and
-    /// the Table VII emulation.
+    /// More controllers in the Monte-Carlo study, after Eq. 32 and \[2\] (labels distinct from
+    /// `robust-pid`, `angel-viola` and each other, or [`RobustnessPlan::run`] refuses them).
+    #[must_use]
+    pub fn with_controllers(mut self, controllers: Vec<StudyController>) -> Self {
+        self.extra = controllers;
+        self
+    }
+
+    /// Every controller of the study, in order.
+    #[must_use]
+    pub fn controllers(&self) -> Vec<StudyController> {
+        let mut all = vec![
+            StudyController::from(Controller::RobustPid),
+            StudyController::from(Controller::AngelViola),
+        ];
+        all.extend(self.extra.iter().cloned());
+        all
+    }
+
+    /// The Monte-Carlo study of [`RobustnessPlan::controllers`] (on rayon's pool with the feature
+    /// `rayon`) and the Table VII emulation (Eq. 32).
     ///
     /// ```
     /// use delta_pid::reproduction::RobustnessPlan;
@@ -134,10 +157,11 @@ impl RobustnessPlan {
     /// ```
     ///
     /// # Errors
-    /// A bad uncertainty set; failing runs are recorded, not errors.
+    /// A bad uncertainty set or two controllers with the same label; failing runs are recorded,
+    /// not errors.
     pub fn run(&self) -> Result<BeyondThePaper, Error> {
-        let study = MonteCarlo::new(self.uncertainty, self.runs, self.seed)?
-            .run(&[Controller::RobustPid, Controller::AngelViola])?;
+        let study =
+            MonteCarlo::new(self.uncertainty, self.runs, self.seed)?.run(&self.controllers())?;
         let mut table_vii = Vec::new();
         for (load, paper) in [(0.1, TABLE_VII_LOAD_100G), (0.3, TABLE_VII_LOAD_300G)] {
             let scenario = Scenario::nominal()
