@@ -333,3 +333,50 @@ fn bad_config_files_exit_2_naming_field_and_line() {
     assert_bad_input(&["montecarlo", "--config", missing.to_str().unwrap()]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn reproduce_beyond_pid_adds_the_fopid_and_the_adrc_to_the_study() {
+    let dir = temp_dir("reproduce");
+    let out = dir.join("out");
+    let run = common::run(&[
+        "reproduce",
+        "--beyond-pid",
+        "--seeds",
+        "1",
+        "--mc-runs",
+        "2",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let text = std::fs::read_to_string(out.join("robustness.json")).unwrap();
+    let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let labels: Vec<&str> = value["summaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["controller"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        labels,
+        [
+            "robust-pid",
+            "angel-viola",
+            "tracking-tuned-pid",
+            "fopid-flat-phase",
+            "adrc-flat-phase"
+        ]
+    );
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains("- `fopid-flat-phase`: FOPID Kp = "),
+        "{report}"
+    );
+    assert!(report.contains("the flat-phase ones of beyond-pid.md"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

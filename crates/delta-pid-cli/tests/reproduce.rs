@@ -49,9 +49,12 @@ fn reproduce_writes_the_report_quietly() {
     let runs = std::fs::read_to_string(dir.join("robustness_runs.csv")).unwrap();
     assert_eq!(
         runs.lines().count(),
-        1 + 2 * 3,
-        "header + 3 runs of each controller"
+        1 + 3 * 3,
+        "header + 3 runs of each controller: Eq. 32, [2], the tracking-tuned PID"
     );
+    assert!(runs.contains("\ntracking-tuned-pid,0,"), "{runs}");
+    assert!(report.contains("- `tracking-tuned-pid`: PID parallel Kp = "));
+    assert!(report.contains("computed only with `reproduce --beyond-pid`"));
     assert!(dir.join("robustness_rms.svg").exists() && dir.join("robustness.json").exists());
     for f in [
         "report.md",

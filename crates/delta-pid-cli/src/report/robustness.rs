@@ -131,6 +131,9 @@ pub(crate) fn write_robustness(
 }
 
 fn cell(s: &Stats) -> String {
+    if s.median.is_nan() {
+        return "— (no run completed)".to_owned();
+    }
     format!(
         "{:.3} [{:.3}, {:.3}], {:.3}",
         s.median, s.p5, s.p95, s.worst
