@@ -27,7 +27,9 @@ use crate::Error;
 /// `Jm = 1.8e-4` the eq. 32 loop destabilises the free motor inside the gap at 1 kHz (measured:
 /// the motor rate passes 1000 rad/s after 4 ms with 2, 4 or 8 RK4 substeps), so the assumed
 /// `Jm = 0.01 kg·m²` with [`GearBacklash::ASSUMED_GEARHEAD`] (play 0.2°, 700 N·m/rad,
-/// 0.5 N·m·s/rad).
+/// 0.5 N·m·s/rad). With one period of computation delay that loop diverges (measured: 1.13 s,
+/// and the same without play: the drive's resonance, not the dead zone); it tracks again from
+/// `Jm = 0.03 kg·m²` (`tests/geared_stability.rs`).
 ///
 /// ```
 /// use delta_pid::simulation::{Controller, GearedJoint, Scenario};
