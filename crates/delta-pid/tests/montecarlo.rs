@@ -26,7 +26,10 @@ fn the_same_seed_gives_the_same_study_and_each_run_is_its_own() {
     // Both controllers see the same plants, run by run.
     for i in 0..3 {
         let (r, v) = (&a.runs[i], &a.runs[3 + i]);
-        assert_eq!((r.controller, v.controller), ("robust-pid", "angel-viola"));
+        assert_eq!(
+            (r.controller.as_str(), v.controller.as_str()),
+            ("robust-pid", "angel-viola")
+        );
         assert_eq!((r.index, r.noise_seed), (v.index, v.noise_seed));
         assert_eq!(r.load_mass_kg.to_bits(), v.load_mass_kg.to_bits());
     }
@@ -192,5 +195,10 @@ fn bad_uncertainty_sets_are_refused_by_name() {
         MonteCarlo::new(u, 0, 0),
         Err(Error::InvalidParameter { name: "runs", .. })
     ));
-    assert!(MonteCarlo::new(u, 1, 0).unwrap().run(&[]).is_err());
+    assert!(
+        MonteCarlo::new(u, 1, 0)
+            .unwrap()
+            .run::<Controller>(&[])
+            .is_err()
+    );
 }
