@@ -59,4 +59,23 @@ pub enum Error {
         /// The accepted names.
         expected: &'static str,
     },
+    /// A tuning spec that no loop can meet or that is malformed (`tuning::PlantSpec`).
+    #[error("spec {spec}: {value}: {reason}")]
+    InvalidSpec {
+        /// The spec's short name (`pm`, `gm`, `wc`, `ms`, `mt`, `d`, `e`, `flat`).
+        spec: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// Why it was rejected.
+        reason: &'static str,
+    },
+    /// A tuning problem whose objective nothing bounds (an IAE without specs or integral
+    /// action).
+    #[error("objective {objective}: {reason}")]
+    UnboundedTuning {
+        /// The objective's name.
+        objective: &'static str,
+        /// Why it is unbounded.
+        reason: &'static str,
+    },
 }

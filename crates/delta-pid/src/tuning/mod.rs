@@ -109,6 +109,7 @@ mod config;
 mod gains;
 mod generic;
 mod parameterisations;
+mod plant;
 mod polish;
 mod problem;
 mod study;
@@ -122,6 +123,11 @@ pub use generic::{
 };
 pub use parameterisations::{
     AdrcBandwidths, AdrcLoop, FopidGains, FopidLoop, adrc_flat_phase, fopid_flat_phase,
+};
+pub use plant::{
+    DEFAULT_PADE_ORDER, FilterRule, MAX_PLANT_ORDER, PidBox, PidForm, PidParameterisation,
+    PlantObjective, PlantReport, PlantSpec, PlantTuning, SpecOutcome, TuningPlant,
+    plant_num_constraints, plant_problem,
 };
 pub use polish::{Polished, polish};
 pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE_VIOLATION};

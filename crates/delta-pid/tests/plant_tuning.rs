@@ -1,0 +1,400 @@
+//! Tuning any plant (issue 11, "Tuning any plant"): the spec menu against published and
+//! closed-form values, closed-loop stability (Routh, Nyquist, `Unknown` infeasible), validation
+//! with structured errors, the SIMC tuning inside the search set (so the optimum is no worse),
+//! and same seed → same bits through `swarm_opt::Parallel` (run with `--features rayon` for the
+//! real pool).
+
+use delta_pid::Error;
+use delta_pid::freqspec::{FrequencyGrid, TransferFunction};
+use delta_pid::swarm_opt::{AnyAlgorithm, Parallel, Problem, PsoDe, Runner};
+use delta_pid::tuning::{
+    FilterRule, PidBox, PidForm, PlantObjective, PlantSpec, TuningPlant, plant_problem,
+};
+
+fn tf(n: &[f64], d: &[f64]) -> TransferFunction {
+    TransferFunction::new(n, d).unwrap()
+}
+
+fn grid() -> FrequencyGrid {
+    FrequencyGrid::new(1e-3, 1e3, 40).unwrap()
+}
+
+/// 1/(s + 1) e^{−0.5 s}, the FOPDT plant of the example.
+fn fopdt() -> TuningPlant {
+    TuningPlant::new(tf(&[1.0], &[1.0, 1.0]), 0.5).unwrap()
+}
+
+const WIDE: PidBox = PidBox {
+    kp: (0.01, 100.0),
+    ti: (0.01, 100.0),
+    td: (0.001, 10.0),
+};
+
+const ALL_SPECS: [PlantSpec; 8] = [
+    PlantSpec::PhaseMargin { min_deg: 45.0 },
+    PlantSpec::GainMargin { min_db: 6.0 },
+    PlantSpec::Crossover {
+        low: 0.1,
+        high: 10.0,
+    },
+    PlantSpec::PeakSensitivity { max: 1.7 },
+    PlantSpec::PeakComplementary { max: 1.3 },
+    PlantSpec::NoiseAttenuation {
+        omega_t: 20.0,
+        max_db: -20.0,
+    },
+    PlantSpec::DisturbanceRejection {
+        omega_s: 0.05,
+        max_db: -20.0,
+    },
+    PlantSpec::FlatPhase {
+        decades: 0.25,
+        max_deviation_deg: 20.0,
+    },
+];
+
+#[test]
+fn a_pi_that_cancels_the_lag_gives_the_integrator_with_delay_margins() {
+    // SIMC's PI for the FOPDT (Kc = 1, τI = 1) cancels the pole: L = e^{−0.5 s}/s, so ωc = 1,
+    // PM = 90° − 0.5 rad, GM = π at ω = π (20 log10 π dB), the load IAE ∫|y| ≥ ∫y = Ti/Kp = 1.
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &ALL_SPECS,
+        PlantObjective::LoadIae,
+        grid(),
+    )
+    .unwrap();
+    let r = p.report(&[0.0, 0.0]).unwrap();
+    let value = |n: &str| r.spec(n).unwrap().value.unwrap();
+    assert!((value("pm") - (90.0 - 0.5f64.to_degrees())).abs() < 1e-9);
+    assert!((value("gm") - 20.0 * std::f64::consts::PI.log10()).abs() < 1e-9);
+    assert!((value("wc") - 1.0).abs() < 1e-9);
+    assert!(r.stability.is_stable());
+    let iae = r.load_iae.unwrap();
+    assert!((1.0..1.01).contains(&iae), "{iae}");
+    assert_eq!(r.cost.to_bits(), iae.to_bits());
+    // The report's margins agree with the constraint values.
+    assert!((r.margins.ms.magnitude - value("ms")).abs() < 1e-9);
+    let gm_db = r
+        .margins
+        .gain_margins_db()
+        .map(|(db, _)| db)
+        .fold(f64::INFINITY, f64::min);
+    assert!((gm_db - value("gm")).abs() < 1e-6, "{gm_db}");
+    // Every g_k is the normalised margin, stability last.
+    let mut g = vec![0.0; p.num_constraints()];
+    let f = p.evaluate(&[0.0, 0.0], &mut g);
+    assert_eq!(f.to_bits(), r.cost.to_bits());
+    for (gk, s) in g.iter().zip(&r.specs) {
+        assert_eq!(*gk <= 0.0, s.satisfied, "{s:?}");
+    }
+    assert!(g[ALL_SPECS.len()] < 0.0);
+}
+
+#[test]
+fn published_margins_of_two_rational_loops() {
+    // 1/(s³ + 2s² + s) with P = 1: GM 2 (6.0206 dB) at 1 rad/s, PM 21.386° at 0.68233 rad/s.
+    let plant = TuningPlant::new(tf(&[1.0], &[1.0, 2.0, 1.0, 0.0]), 0.0).unwrap();
+    let p = plant_problem(
+        plant,
+        PidForm::P,
+        WIDE,
+        FilterRule::Eq23,
+        &[
+            PlantSpec::PhaseMargin { min_deg: 30.0 },
+            PlantSpec::GainMargin { min_db: 6.0 },
+        ],
+        PlantObjective::FlatPhase,
+        grid(),
+    )
+    .unwrap();
+    let r = p.report(&[0.0]).unwrap();
+    let pm = r.spec("pm").unwrap();
+    assert!((pm.value.unwrap() - 21.386).abs() < 1e-3 && !pm.satisfied);
+    let gm = r.spec("gm").unwrap();
+    assert!(
+        (gm.value.unwrap() - 20.0 * 2f64.log10()).abs() < 1e-9 && gm.satisfied,
+        "{gm:?}"
+    );
+    assert!(r.stability.is_stable()); // Routh
+    // MATLAB's pidtune example: PI Kp = 1.14, Ki = 0.454 on 1/(s + 1)³, PM ≈ 60° at 0.52 rad/s.
+    let plant = TuningPlant::new(tf(&[1.0], &[1.0, 3.0, 3.0, 1.0]), 0.0).unwrap();
+    let p = plant_problem(
+        plant,
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &[
+            PlantSpec::PhaseMargin { min_deg: 60.0 },
+            PlantSpec::Crossover {
+                low: 0.5,
+                high: 0.55,
+            },
+        ],
+        PlantObjective::StepIae,
+        grid(),
+    )
+    .unwrap();
+    let r = p.report(&[1.14f64.ln(), (1.14f64 / 0.454).ln()]).unwrap();
+    assert!((r.spec("pm").unwrap().value.unwrap() - 60.0).abs() < 0.5);
+    assert!((r.spec("wc").unwrap().value.unwrap() - 0.52).abs() < 0.01);
+}
+
+#[test]
+fn delayed_loop_stability_is_nyquist_and_unknown_is_infeasible() {
+    // L = K e^{−0.5 s}/s (Ti = 1 cancels the lag) is stable iff 0.5 K < π/2, K < π.
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &[PlantSpec::PeakSensitivity { max: 2.0 }],
+        PlantObjective::LoadIae,
+        grid(),
+    )
+    .unwrap();
+    let mut g = [0.0; 2];
+    for (k, stable) in [(3.0, true), (3.3, false), (6.0, false)] {
+        let c = p.decode(&[f64::ln(k), 0.0]).unwrap();
+        let s = p.objective().stability(&c);
+        assert_eq!(s.is_stable(), stable, "K = {k}: {s:?}");
+        let f = p.evaluate(&[f64::ln(k), 0.0], &mut g);
+        assert_eq!(g[1] <= 0.0, stable);
+        if !stable {
+            assert!(f.is_infinite(), "{f} {g:?}");
+        }
+    }
+    // A grid that ends below the crossover cannot decide: Unknown, infeasible.
+    let narrow = FrequencyGrid::new(1e-3, 0.5, 40).unwrap();
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &[PlantSpec::PeakSensitivity { max: 2.0 }],
+        PlantObjective::LoadIae,
+        narrow,
+    )
+    .unwrap();
+    let c = p.decode(&[0.0, 0.0]).unwrap();
+    assert_eq!(
+        p.objective().stability(&c),
+        delta_pid::freqspec::Stability::Unknown
+    );
+    p.evaluate(&[0.0, 0.0], &mut g);
+    assert!(g[1] > 0.0, "{g:?}");
+}
+
+#[test]
+fn bad_plants_specs_and_bounds_are_structured_errors() {
+    let problem = |plant: TuningPlant, form, bounds, specs: &[PlantSpec], objective| {
+        plant_problem(
+            plant,
+            form,
+            bounds,
+            FilterRule::Eq23,
+            specs,
+            objective,
+            grid(),
+        )
+    };
+    let ms = [PlantSpec::PeakSensitivity { max: 1.4 }];
+    // Plants.
+    // Improper, empty, all-zero or non-finite plants are refused by freqspec already.
+    assert!(TransferFunction::new(&[1.0, 0.0, 0.0], &[1.0, 1.0]).is_err());
+    assert!(TransferFunction::new(&[1.0], &[]).is_err());
+    assert!(TransferFunction::new(&[f64::NAN], &[1.0, 1.0]).is_err());
+    assert!(matches!(
+        TuningPlant::new(tf(&[1.0], &[1.0, 1.0]), -0.1),
+        Err(Error::Spec(_))
+    ));
+    assert!(TransferFunction::new(&[1.0], &[0.0, 0.0]).is_err());
+    // Specs no loop can meet.
+    for (spec, name) in [
+        (PlantSpec::PeakSensitivity { max: 0.9 }, "ms"),
+        (PlantSpec::PhaseMargin { min_deg: 190.0 }, "pm"),
+        (PlantSpec::GainMargin { min_db: -3.0 }, "gm"),
+        (
+            PlantSpec::Crossover {
+                low: 2.0,
+                high: 1.0,
+            },
+            "wc",
+        ),
+        (PlantSpec::PeakComplementary { max: 0.8 }, "mt"),
+        (
+            PlantSpec::NoiseAttenuation {
+                omega_t: -1.0,
+                max_db: -10.0,
+            },
+            "d",
+        ),
+        (
+            PlantSpec::FlatPhase {
+                decades: 0.0,
+                max_deviation_deg: 5.0,
+            },
+            "flat",
+        ),
+    ] {
+        let e = problem(fopdt(), PidForm::Pi, WIDE, &[spec], PlantObjective::LoadIae).unwrap_err();
+        assert!(
+            matches!(e, Error::InvalidSpec { spec, .. } if spec == name),
+            "{name}: {e}"
+        );
+    }
+    let twice = [ms[0], PlantSpec::PeakSensitivity { max: 1.6 }];
+    assert!(matches!(
+        problem(fopdt(), PidForm::Pi, WIDE, &twice, PlantObjective::LoadIae),
+        Err(Error::InvalidSpec { spec: "ms", .. })
+    ));
+    // Unbounded problems.
+    assert!(matches!(
+        problem(fopdt(), PidForm::Pi, WIDE, &[], PlantObjective::LoadIae),
+        Err(Error::UnboundedTuning {
+            objective: "load-iae",
+            ..
+        })
+    ));
+    assert!(matches!(
+        problem(fopdt(), PidForm::Pd, WIDE, &ms, PlantObjective::StepIae),
+        Err(Error::UnboundedTuning {
+            objective: "step-iae",
+            ..
+        })
+    ));
+    assert!(matches!(
+        problem(fopdt(), PidForm::Pid, WIDE, &ms, PlantObjective::FlatPhase),
+        Err(Error::InvalidSpec { spec: "pm", .. })
+    ));
+    // Bounds.
+    let mut bad = WIDE;
+    bad.ti = (0.0, 1.0);
+    assert!(matches!(
+        problem(fopdt(), PidForm::Pi, bad, &ms, PlantObjective::LoadIae),
+        Err(Error::InvalidParameter {
+            name: "ti bounds",
+            ..
+        })
+    ));
+    // ... which a P controller does not use.
+    assert!(problem(fopdt(), PidForm::P, bad, &ms, PlantObjective::FlatPhase).is_err());
+    assert!(
+        problem(
+            fopdt(),
+            PidForm::P,
+            bad,
+            &[PlantSpec::PhaseMargin { min_deg: 45.0 }],
+            PlantObjective::FlatPhase
+        )
+        .is_ok()
+    );
+    bad = WIDE;
+    bad.kp = (1.0, 1.0);
+    assert!(matches!(
+        problem(fopdt(), PidForm::P, bad, &ms, PlantObjective::LoadIae),
+        Err(Error::InvalidParameter {
+            name: "kp bounds",
+            ..
+        }) | Err(Error::UnboundedTuning { .. })
+    ));
+}
+
+#[test]
+fn the_load_iae_optimum_is_no_worse_than_simc_at_equal_ms() {
+    // SIMC (Skogestad 2003), τc = θ: Kc = T/(K(τc + θ)) = 1, τI = min(T, 4(τc + θ)) = 1.
+    let simc = [1.0f64, 1.0];
+    let probe = plant_problem(
+        fopdt(),
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &[PlantSpec::PeakSensitivity { max: 10.0 }],
+        PlantObjective::LoadIae,
+        grid(),
+    )
+    .unwrap();
+    let x0 = simc.map(f64::ln);
+    let ms_simc = probe
+        .report(&x0)
+        .unwrap()
+        .spec("ms")
+        .unwrap()
+        .value
+        .unwrap();
+    // The bound is SIMC's Ms, 1e-6 relative above it so that SIMC holds with the optimizer's
+    // margin δ = 1e-9.
+    let bound = ms_simc * (1.0 + 1e-6);
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pi,
+        WIDE,
+        FilterRule::Eq23,
+        &[PlantSpec::PeakSensitivity { max: bound }],
+        PlantObjective::LoadIae,
+        grid(),
+    )
+    .unwrap();
+    let simc_report = p.report(&x0).unwrap();
+    assert!(simc_report.feasible(), "SIMC is inside the feasible set");
+    assert!(
+        Problem::bounds(&p)
+            .iter()
+            .zip(&x0)
+            .all(|((lo, hi), x)| lo <= x && x <= hi),
+        "SIMC is inside the box"
+    );
+    let algorithm = AnyAlgorithm::from(PsoDe::TABLE_II)
+        .with_population(12)
+        .unwrap();
+    let run = Runner::new(&p, algorithm)
+        .seed(5)
+        .max_generations(12)
+        .starts(&x0)
+        .run()
+        .unwrap();
+    assert!(run.feasible);
+    let tuned = p.report(&run.x).unwrap();
+    assert!(tuned.feasible());
+    assert!(tuned.spec("ms").unwrap().value.unwrap() <= bound);
+    let (iae_simc, iae_tuned) = (simc_report.load_iae.unwrap(), tuned.load_iae.unwrap());
+    assert!(iae_tuned <= iae_simc, "{iae_tuned} > SIMC's {iae_simc}");
+}
+
+#[test]
+fn a_plant_tune_is_bit_identical_serial_and_parallel() {
+    let p = plant_problem(
+        TuningPlant::new(tf(&[1.0], &[1.0, 3.0, 3.0, 1.0]), 0.2).unwrap(),
+        PidForm::Pid,
+        WIDE,
+        FilterRule::TdOver { n: 10.0 },
+        &[
+            PlantSpec::PhaseMargin { min_deg: 50.0 },
+            PlantSpec::GainMargin { min_db: 6.0 },
+            PlantSpec::PeakSensitivity { max: 1.6 },
+        ],
+        PlantObjective::FlatPhase,
+        grid(),
+    )
+    .unwrap();
+    let algorithm = AnyAlgorithm::from(PsoDe::TABLE_II)
+        .with_population(10)
+        .unwrap();
+    let serial = Runner::new(&p, algorithm)
+        .seed(3)
+        .max_generations(5)
+        .run()
+        .unwrap();
+    let parallel = Runner::new(Parallel(&p), algorithm)
+        .seed(3)
+        .max_generations(5)
+        .run()
+        .unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&serial.x), bits(&parallel.x));
+    assert_eq!(serial.objective.to_bits(), parallel.objective.to_bits());
+    assert_eq!(serial.history, parallel.history);
+}

@@ -1,0 +1,86 @@
+//! One evaluation of the any-plant tuning problem (issue 11) with the flat-phase objective and
+//! every spec of the menu allocates nothing, for a delayed plant (Nyquist stability) and a
+//! rational one (Routh), feasible, infeasible and unstable points alike. The time-domain
+//! objectives (load-iae, step-iae) are not covered: freqspec's step code allocates (see
+//! `tuning::PlantTuning`'s docs). Counted with an instrumented global allocator, without the
+//! libtest harness (no other thread runs); it fails by panicking.
+
+use std::alloc::System;
+
+use delta_pid::freqspec::{FrequencyGrid, TransferFunction};
+use delta_pid::swarm_opt::Problem;
+use delta_pid::tuning::{
+    FilterRule, PidBox, PidForm, PlantObjective, PlantSpec, TuningPlant, plant_problem,
+};
+use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+fn main() {
+    let probe = Region::new(GLOBAL);
+    let v = std::hint::black_box(vec![1u8; 16]);
+    assert!(probe.change().allocations >= 1 && v.len() == 16);
+
+    let specs = [
+        PlantSpec::PhaseMargin { min_deg: 45.0 },
+        PlantSpec::GainMargin { min_db: 6.0 },
+        PlantSpec::Crossover {
+            low: 0.1,
+            high: 10.0,
+        },
+        PlantSpec::PeakSensitivity { max: 1.7 },
+        PlantSpec::PeakComplementary { max: 1.3 },
+        PlantSpec::NoiseAttenuation {
+            omega_t: 20.0,
+            max_db: -20.0,
+        },
+        PlantSpec::DisturbanceRejection {
+            omega_s: 0.05,
+            max_db: -20.0,
+        },
+        PlantSpec::FlatPhase {
+            decades: 0.25,
+            max_deviation_deg: 20.0,
+        },
+    ];
+    let grid = FrequencyGrid::new(1e-3, 1e3, 40).expect("grid");
+    let bounds = PidBox::around(1.0, 1.0);
+    let mut evaluations = 0;
+    for (num, den, delay) in [
+        (&[1.0][..], &[1.0, 1.0][..], 0.5),
+        (&[1.0][..], &[1.0, 3.0, 3.0, 1.0][..], 0.0),
+    ] {
+        let plant =
+            TuningPlant::new(TransferFunction::new(num, den).expect("tf"), delay).expect("plant");
+        let p = plant_problem(
+            plant,
+            PidForm::Pid,
+            bounds,
+            FilterRule::Eq23,
+            &specs,
+            PlantObjective::FlatPhase,
+            grid,
+        )
+        .expect("problem");
+        let mut g = [0.0; 9];
+        let points = [
+            [0.0, 0.0, -2.0],  // Kp = 1, Ti = 1, Td = 0.135
+            [2.0, -1.0, -1.0], // large gain: unstable
+            [-4.0, 3.0, -6.0], // tiny gain: no crossover
+            [0.5, 0.7, -1.5],
+        ];
+        let region = Region::new(GLOBAL);
+        for x in &points {
+            std::hint::black_box(p.evaluate(x, &mut g));
+            evaluations += 1;
+        }
+        let change = region.change();
+        assert_eq!(
+            (change.allocations, change.reallocations),
+            (0, 0),
+            "the plant tuning objective allocated (plant {den:?}, delay {delay})"
+        );
+    }
+    println!("plant_tuning_no_allocation: 0 allocations in {evaluations} evaluations");
+}
