@@ -1130,11 +1130,13 @@ impl PlantTuning {
 ///     FrequencyGrid::new(1e-3, 1e3, 40)?,
 /// )?;
 /// assert_eq!(p.num_constraints(), 2); // Ms, stability
-/// // SIMC's PI (Kc = 1, tau_I = 1): feasible, load IAE = Ti/Kp = 1 for this loop.
+/// // SIMC's PI (Kc = 1, tau_I = 1): feasible (Ms = 1.5905); the load IAE is at least the
+/// // integrated error Ti/Kp = 1 (1.0015: the output dips slightly below zero).
 /// let x = [1.0f64.ln(), 1.0f64.ln()];
 /// let r = p.report(&x)?;
 /// assert!(r.feasible());
-/// assert!((r.load_iae.unwrap() - 1.0).abs() < 1e-3);
+/// assert!((r.spec("ms").unwrap().value.unwrap() - 1.5905).abs() < 1e-4);
+/// assert!((1.0..1.01).contains(&r.load_iae.unwrap()));
 /// # Ok::<(), delta_pid::Error>(())
 /// ```
 pub fn plant_problem(
