@@ -9,3 +9,4 @@ pub(crate) mod reproduce;
 pub(crate) mod simulate;
 pub(crate) mod step;
 pub(crate) mod tune;
+pub(crate) mod tune_plant;

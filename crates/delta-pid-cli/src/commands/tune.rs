@@ -49,7 +49,8 @@ pub(crate) struct TuneArgs {
     #[arg(long)]
     pub(crate) json: bool,
     /// What to minimise under specs (a)-(e): flat-phase (eq. 24, the paper) or tracking (the RMS
-    /// Cartesian error of the Table III trajectory through the nonlinear robot; not the paper's).
+    /// Cartesian error of the Table III trajectory through the nonlinear robot; not the paper's);
+    /// with --plant also load-iae or step-iae (flat-phase there needs a pm>= spec).
     #[arg(long, value_enum, default_value = "flat-phase")]
     pub(crate) objective: ObjectiveChoice,
     /// Tracking objective: comma-separated scenarios, of nominal, robustness (Table VI) and
@@ -70,6 +71,27 @@ pub(crate) struct TuneArgs {
     /// `FopidGains` and `AdrcBandwidths`, the flat-phase objective under the config's specs).
     #[command(flatten)]
     pub(crate) family: FamilyArg,
+    /// Tune for any plant instead of the paper's joint: NUM/DEN as coefficient lists, highest
+    /// power first (e.g. 1/1,3,3,1 for 1/(s+1)^3), with --delay, --form, --spec and
+    /// --objective flat-phase|load-iae|step-iae. The box is searched on a log scale: Kp in
+    /// [0.01, 100]/K, Ti in [0.01, 100]·tau, Td in [0.001, 10]·tau (K = |G(0)|, 1 if 0 or
+    /// infinite; tau = L + the slowest pole's 1/|p|); the grid [1e-4, 1e4]/tau rad/s.
+    #[arg(long, value_name = "NUM/DEN")]
+    pub(crate) plant: Option<String>,
+    /// With --plant: the dead time L in seconds (>= 0), exact e^(-sL) in the frequency domain,
+    /// Padé(8) in the time domain (load-iae, step-iae) (default 0).
+    #[arg(long, value_name = "SECONDS")]
+    pub(crate) delay: Option<f64>,
+    /// With --plant: the controller form (default pid; Tf = min(Ti, Td)/10, for pd Td/10).
+    #[arg(long, value_enum)]
+    pub(crate) form: Option<crate::commands::tune_plant::FormChoice>,
+    /// With --plant: comma-separated specs, each at most once: pm>=DEG, gm>=DB, wc=LO..HI
+    /// (every gain crossover, rad/s), ms<=M (peak sensitivity sup|S|), mt<=M (sup|T|), t@W<=DB
+    /// (the paper's (d): sup of |T| over w >= W), s@W<=DB (the paper's (e): sup of |S| over
+    /// w <= W), flat@DEC<=DEG (phase within DEG degrees of its value at the crossover over DEC
+    /// decades). Closed-loop stability is always required. Example: --spec pm>=60,ms<=1.4.
+    #[arg(long, value_name = "LIST")]
+    pub(crate) spec: Option<String>,
 }
 
 /// The default `--restarts` of the tracking objective.
@@ -82,6 +104,10 @@ pub(crate) enum ObjectiveChoice {
     FlatPhase,
     /// The RMS Cartesian tracking error (mm) through the nonlinear robot model.
     Tracking,
+    /// With --plant: the IAE of a unit load step at the plant input (pi, pid).
+    LoadIae,
+    /// With --plant: the IAE of a unit setpoint step (pi, pid).
+    StepIae,
 }
 
 /// The scenarios of `--scenarios` (a newtype: clap treats a bare `Vec` as a repeated flag).
@@ -148,7 +174,7 @@ pub(crate) fn rms_by_scenario(report: &TrackingReport) -> serde_json::Value {
 }
 
 /// The `history` of `tune --json`: one object per generation.
-fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Value> {
+pub(crate) fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Value> {
     history
         .iter()
         .map(|h| {
@@ -203,6 +229,10 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     }
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
+    }
+    crate::commands::tune_plant::check_flags(args)?;
+    if args.plant.is_some() {
+        return crate::commands::tune_plant::run(args, algorithm, o.generations);
     }
     if args.family.family != Family::Pid {
         if args.objective == ObjectiveChoice::Tracking {

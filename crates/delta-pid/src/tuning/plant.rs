@@ -196,7 +196,7 @@ pub enum PlantSpec {
     },
     /// Ms = sup |S| ≤ `max` (the peak sensitivity).
     PeakSensitivity {
-        /// > 1 (Ms ≥ 1 for every loop with relative degree ≥ 2).
+        /// > 1 (|S| → 1 as ω → ∞ for a strictly proper loop, so Ms ≥ 1).
         max: f64,
     },
     /// Mt = sup |T| ≤ `max` (the peak complementary sensitivity).
@@ -287,7 +287,7 @@ impl PlantSpec {
             ),
             Self::PeakSensitivity { max } if !(max.is_finite() && max > 1.0) => bad(
                 max,
-                "Ms >= 1 for every loop of relative degree >= 2 (Bode): the bound must be > 1",
+                "|S| -> 1 as w -> inf for a strictly proper loop, so Ms >= 1: the bound must be > 1",
             ),
             Self::PeakComplementary { max } if !finite_pos(max) => {
                 bad(max, "an Mt bound must be finite and > 0")
@@ -556,6 +556,53 @@ impl TuningPlant {
     #[must_use]
     pub fn as_delayed(&self) -> &DelayedPlant {
         &self.plant
+    }
+
+    /// The plant's gain scale K = |G(0)| (1 when G(0) is 0 or infinite, e.g. an integrating
+    /// plant).
+    #[must_use]
+    pub fn gain_scale(&self) -> f64 {
+        let k = self.rational().dc_gain().abs();
+        if k.is_finite() && k > 0.0 { k } else { 1.0 }
+    }
+
+    /// The plant's time scale τ = L + the largest 1/|p| over its non-zero poles (1 s for a plant
+    /// with neither).
+    #[must_use]
+    pub fn time_scale(&self) -> f64 {
+        let slowest = self
+            .rational()
+            .poles()
+            .iter()
+            .map(|p| p.norm())
+            .filter(|&m| m > 0.0)
+            .map(|m| 1.0 / m)
+            .fold(0.0, f64::max);
+        let tau = slowest + self.delay();
+        if tau > 0.0 && tau.is_finite() {
+            tau
+        } else {
+            1.0
+        }
+    }
+
+    /// A default analysis grid for this plant: [10⁻⁴/τ, 10⁴/τ] rad/s, 40 points per decade
+    /// ([`TuningPlant::time_scale`]).
+    ///
+    /// # Errors
+    /// [`Error::Spec`] for a time scale so extreme that the grid is not finite.
+    pub fn default_grid(&self) -> Result<FrequencyGrid, Error> {
+        let tau = self.time_scale();
+        Ok(FrequencyGrid::new(1e-4 / tau, 1e4 / tau, 40)?)
+    }
+}
+
+impl PidBox {
+    /// [`PidBox::around`] the plant's time and gain scales ([`TuningPlant::time_scale`],
+    /// [`TuningPlant::gain_scale`]).
+    #[must_use]
+    pub fn for_plant(plant: &TuningPlant) -> Self {
+        Self::around(plant.time_scale(), plant.gain_scale())
     }
 }
 
