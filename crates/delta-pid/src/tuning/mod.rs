@@ -109,7 +109,7 @@ mod config;
 mod gains;
 mod generic;
 mod parameterisations;
-mod plant;
+pub mod plant;
 mod polish;
 mod problem;
 mod study;
@@ -126,8 +126,7 @@ pub use parameterisations::{
 };
 pub use plant::{
     DEFAULT_PADE_ORDER, FilterRule, MAX_PLANT_ORDER, PidBox, PidForm, PidParameterisation,
-    PlantObjective, PlantReport, PlantSpec, PlantTuning, SpecOutcome, TuningPlant,
-    plant_num_constraints, plant_problem,
+    PlantObjective, PlantReport, PlantSpec, PlantTuning, SpecOutcome, TuningPlant, plant_problem,
 };
 pub use polish::{Polished, polish};
 pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE_VIOLATION};

@@ -68,7 +68,6 @@ use crate::freqspec::{
     Stability, StepOptions, TransferFunction, all_margins, load_disturbance_step,
     nyquist_stability, reference_step, routh_hurwitz,
 };
-use crate::swarm_opt::Problem;
 use crate::tuning::generic::unanalysable;
 use crate::tuning::generic::{Parameterisation, TuningObjective, TuningProblem, TuningReport};
 use crate::tuning::problem::{FEASIBILITY_MARGIN, SearchScale};
@@ -802,10 +801,7 @@ impl PlantTuning {
                     None => (None, min_db.max(1.0)),
                 },
                 PlantSpec::Crossover { low, high } => match (slice.first(), slice.last()) {
-                    (Some(a), Some(b)) => (
-                        Some(a.omega),
-                        ((a.omega - low) / low).min((high - b.omega) / high) * low,
-                    ),
+                    (Some(a), Some(b)) => (Some(a.omega), (a.omega - low).min(high - b.omega)),
                     _ => (None, missing),
                 },
                 PlantSpec::PeakSensitivity { max } => {
@@ -1116,7 +1112,7 @@ impl TuningObjective<StandardPid> for PlantTuning {
             controller: *controller,
         };
         let margins = all_margins(&checked, &self.grid, MarginOptions::default())?;
-        let (load_iae, step_iae) = if self.pade_plant_loop_ok(controller) {
+        let (load_iae, step_iae) = if self.has_integral(controller) {
             (
                 self.iae(controller, true).ok(),
                 self.iae(controller, false).ok(),
@@ -1143,15 +1139,15 @@ impl TuningObjective<StandardPid> for PlantTuning {
 }
 
 impl PlantTuning {
-    /// Whether the time-domain IAEs are defined for C (integral action).
-    fn pade_plant_loop_ok(&self, c: &StandardPid) -> bool {
+    /// Whether C has integral action (the time-domain IAEs are defined).
+    fn has_integral(&self, c: &StandardPid) -> bool {
         c.ti().is_finite()
     }
 }
 
 /// The tuning problem of a PID of `form` within `bounds` (filter `filter`) for `plant` under
 /// `specs`, minimising `objective`, analysed on `grid`: [`PidParameterisation`] ×
-/// [`PlantTuning`] as a [`TuningProblem`] (a [`swarm_opt::Problem`](crate::swarm_opt::Problem)
+/// [`PlantTuning`] as a [`TuningProblem`] (a [`swarm_opt::Problem`]
 /// with one constraint per spec and one for stability).
 ///
 /// # Errors
@@ -1198,18 +1194,4 @@ pub fn plant_problem(
     let parameterisation = PidParameterisation::new(form, bounds, filter)?;
     let tuning = PlantTuning::new(plant, form, specs, objective, grid)?;
     Ok(TuningProblem::with(parameterisation, tuning))
-}
-
-/// The number of constraints of a plant problem (specs + stability), for callers that size their
-/// buffer before building it.
-#[must_use]
-pub fn plant_num_constraints(specs: &[PlantSpec]) -> usize {
-    specs.len() + 1
-}
-
-#[allow(dead_code)]
-fn _assert_problem<P: Problem + Sync>() {}
-#[allow(dead_code)]
-fn _problems_are_sync() {
-    _assert_problem::<TuningProblem<PidParameterisation, PlantTuning>>();
 }
