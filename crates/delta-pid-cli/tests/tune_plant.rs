@@ -136,8 +136,10 @@ fn bad_specs_and_flags_are_named() {
     assert!(e.contains("--plant"), "{e}");
     let e = assert_bad_input(&["tune", "--spec", "pm>=50"]);
     assert!(e.contains("--spec needs --plant"), "{e}");
-    let e = assert_bad_input(&["tune", "--objective", "step-iae"]);
-    assert!(e.contains("needs --plant"), "{e}");
+    for objective in ["load-iae", "step-iae", "load-itae", "step-itae"] {
+        let e = assert_bad_input(&["tune", "--objective", objective]);
+        assert!(e.contains("needs --plant"), "{e}");
+    }
     let e = assert_bad_input(&[
         "tune", "--plant", "1/1,1", "--spec", "pm>=50", "--scale", "log",
     ]);
@@ -154,4 +156,19 @@ fn bad_specs_and_flags_are_named() {
         "step-iae",
     ]);
     assert!(e.contains("integral action"), "{e}");
+}
+
+#[test]
+fn an_itae_tune_names_its_objective() {
+    let v = tune(&[
+        "--form",
+        "pi",
+        "--spec",
+        "ms<=1.5",
+        "--objective",
+        "step-itae",
+    ]);
+    assert_eq!(v["objective"]["name"], "step-itae");
+    assert!(v["objective"]["value"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["feasible"], true);
 }

@@ -398,3 +398,34 @@ fn a_plant_tune_is_bit_identical_serial_and_parallel() {
     assert_eq!(serial.objective.to_bits(), parallel.objective.to_bits());
     assert_eq!(serial.history, parallel.history);
 }
+
+#[test]
+fn time_domain_objectives_match_the_closed_forms_of_a_first_order_loop() {
+    // PI Kp = 1, Ti = 1 on 1/(s + 1): L = 1/s. Setpoint: e = e^{−t}, IAE 1, ITAE 1; load:
+    // y = t e^{−t}, IAE 1, ITAE 2.
+    let plant = || TuningPlant::new(tf(&[1.0], &[1.0, 1.0]), 0.0).unwrap();
+    for (objective, expected) in [
+        (PlantObjective::StepIae, 1.0),
+        (PlantObjective::StepItae, 1.0),
+        (PlantObjective::LoadIae, 1.0),
+        (PlantObjective::LoadItae, 2.0),
+    ] {
+        let p = plant_problem(
+            plant(),
+            PidForm::Pi,
+            WIDE,
+            FilterRule::Eq23,
+            &[PlantSpec::PeakSensitivity { max: 2.0 }],
+            objective,
+            grid(),
+        )
+        .unwrap();
+        let mut g = [0.0; 2];
+        let f = p.evaluate(&[0.0, 0.0], &mut g);
+        assert!(
+            (f - expected).abs() < 1e-6 * expected,
+            "{objective:?}: {f} against {expected}"
+        );
+        assert!(g.iter().all(|&v| v < 0.0), "{g:?}");
+    }
+}

@@ -50,7 +50,8 @@ pub(crate) struct TuneArgs {
     pub(crate) json: bool,
     /// What to minimise under specs (a)-(e): flat-phase (eq. 24, the paper) or tracking (the RMS
     /// Cartesian error of the Table III trajectory through the nonlinear robot; not the paper's);
-    /// with --plant also load-iae or step-iae (flat-phase there needs a pm>= spec).
+    /// with --plant also load-iae, step-iae, load-itae or step-itae (flat-phase there needs a
+    /// pm>= spec).
     #[arg(long, value_enum, default_value = "flat-phase")]
     pub(crate) objective: ObjectiveChoice,
     /// Tracking objective: comma-separated scenarios, of nominal, robustness (Table VI) and
@@ -73,7 +74,7 @@ pub(crate) struct TuneArgs {
     pub(crate) family: FamilyArg,
     /// Tune for any plant instead of the paper's joint: NUM/DEN as coefficient lists, highest
     /// power first (e.g. 1/1,3,3,1 for 1/(s+1)^3), with --delay, --form, --spec and
-    /// --objective flat-phase|load-iae|step-iae. The box is searched on a log scale: Kp in
+    /// --objective flat-phase|load-iae|step-iae|load-itae|step-itae. The box is searched on a log scale: Kp in
     /// [0.01, 100]/K, Ti in [0.01, 100]·tau, Td in [0.001, 10]·tau (K = |G(0)|, 1 if 0 or
     /// infinite; tau = L + the slowest pole's 1/|p|); the grid [1e-4, 1e4]/tau rad/s.
     #[arg(long, value_name = "NUM/DEN")]
@@ -108,6 +109,10 @@ pub(crate) enum ObjectiveChoice {
     LoadIae,
     /// With --plant: the IAE of a unit setpoint step (pi, pid).
     StepIae,
+    /// With --plant: the ITAE of a unit load step at the plant input (pi, pid).
+    LoadItae,
+    /// With --plant: the ITAE of a unit setpoint step (pi, pid).
+    StepItae,
 }
 
 /// The scenarios of `--scenarios` (a newtype: clap treats a bare `Vec` as a repeated flag).

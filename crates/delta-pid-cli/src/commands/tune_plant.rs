@@ -1,6 +1,7 @@
-//! `tune --plant NUM/DEN [--delay L] --form p|pi|pd|pid --spec LIST --objective ...`: a P, PI, PD or
-//! PID for any SISO plant G(s) = N(s)/D(s)·e^{−sL} under specs chosen from a menu
-//! (`delta_pid::tuning::plant_problem`, issue 11).
+//! `tune --plant NUM/DEN [--delay L] --form p|pi|pd|pid --spec LIST --objective ...` (flat-phase,
+//! load-iae, step-iae, load-itae, step-itae): a P, PI, PD or PID for any SISO plant
+//! G(s) = N(s)/D(s)·e^{−sL} under specs chosen from a menu (`delta_pid::tuning::plant_problem`,
+//! issue 11).
 //!
 //! The spec syntax (`--spec`, comma-separated, each item at most once):
 //!
@@ -131,10 +132,13 @@ pub(crate) fn check_flags(args: &TuneArgs) -> Result<(), CliError> {
         ("--form", args.form.is_some()),
         ("--spec", args.spec.is_some()),
         (
-            "--objective load-iae|step-iae",
+            "--objective load-iae|step-iae|load-itae|step-itae",
             matches!(
                 args.objective,
-                ObjectiveChoice::LoadIae | ObjectiveChoice::StepIae
+                ObjectiveChoice::LoadIae
+                    | ObjectiveChoice::StepIae
+                    | ObjectiveChoice::LoadItae
+                    | ObjectiveChoice::StepItae
             ),
         ),
     ];
@@ -270,7 +274,9 @@ pub(crate) fn run(args: &TuneArgs, algorithm: AnyAlgorithm, generations: usize) 
     let objective = match args.objective {
         ObjectiveChoice::LoadIae => PlantObjective::LoadIae,
         ObjectiveChoice::StepIae => PlantObjective::StepIae,
-        _ => PlantObjective::FlatPhase,
+        ObjectiveChoice::LoadItae => PlantObjective::LoadItae,
+        ObjectiveChoice::StepItae => PlantObjective::StepItae,
+        ObjectiveChoice::FlatPhase | ObjectiveChoice::Tracking => PlantObjective::FlatPhase,
     };
     let bounds = PidBox::for_plant(&plant);
     let filter = match form {

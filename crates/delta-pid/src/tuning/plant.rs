@@ -46,8 +46,10 @@
 //!   decade (the paper's).
 //! * [`PlantObjective::LoadIae`]: ∫₀^∞ |y| dt for a unit step added at the plant input.
 //! * [`PlantObjective::StepIae`]: ∫₀^∞ |1 − y| dt for a unit setpoint step.
+//! * [`PlantObjective::LoadItae`], [`PlantObjective::StepItae`]: the same with weight t, ∫ t |e| dt
+//!   (composite Simpson on the samples of the exact response, over freqspec's horizon).
 //!
-//! The two IAEs need integral action (PI, PID: otherwise the error does not vanish and its IAE is
+//! The time-domain objectives need integral action (PI, PID: otherwise the error does not vanish and its IAE is
 //! infinite). They are freqspec's exact step responses
 //! ([`load_disturbance_step`], [`reference_step`]: exact discretisation, automatic horizon) of the
 //! loop with the delay replaced by its Padé approximant of order [`PlantTuning::pade_order`]
@@ -329,6 +331,11 @@ pub enum PlantObjective {
     LoadIae,
     /// IAE of a unit setpoint step (needs integral action).
     StepIae,
+    /// ITAE ∫ t |e| dt of a unit load-disturbance step at the plant input (needs integral
+    /// action).
+    LoadItae,
+    /// ITAE ∫ t |e| dt of a unit setpoint step (needs integral action).
+    StepItae,
 }
 
 impl PlantObjective {
@@ -339,7 +346,15 @@ impl PlantObjective {
             Self::FlatPhase => "flat-phase",
             Self::LoadIae => "load-iae",
             Self::StepIae => "step-iae",
+            Self::LoadItae => "load-itae",
+            Self::StepItae => "step-itae",
         }
+    }
+
+    /// Whether the objective is a time-domain integral (needs integral action and specs).
+    #[must_use]
+    pub fn is_time_domain(self) -> bool {
+        self != Self::FlatPhase
     }
 }
 
@@ -668,13 +683,13 @@ impl PlantTuning {
                     reason: "the flat-phase objective (eq. 24) targets the phase margin: give pm>=DEG",
                 });
             }
-            PlantObjective::LoadIae | PlantObjective::StepIae if specs.is_empty() => {
+            o if o.is_time_domain() && specs.is_empty() => {
                 return Err(Error::UnboundedTuning {
                     objective: objective.name(),
                     reason: "without a spec the IAE falls as the gain grows (give e.g. ms<=1.4)",
                 });
             }
-            PlantObjective::LoadIae | PlantObjective::StepIae if !form.has_integral() => {
+            o if o.is_time_domain() && !form.has_integral() => {
                 return Err(Error::UnboundedTuning {
                     objective: objective.name(),
                     reason: "without integral action the error does not vanish and its IAE is infinite (use pi or pid)",
@@ -915,7 +930,39 @@ impl PlantTuning {
             }
             PlantObjective::LoadIae => self.iae(c, true),
             PlantObjective::StepIae => self.iae(c, false),
+            PlantObjective::LoadItae => self.itae(c, true),
+            PlantObjective::StepItae => self.itae(c, false),
         }
+    }
+
+    /// ITAE ∫ t |y − y(∞)| dt of the load (`load`) or setpoint step of the Padé loop over
+    /// freqspec's horizon: composite Simpson on pairs of equally spaced samples of the exact
+    /// response (the trapezoid on a lone interval).
+    fn itae(&self, c: &StandardPid, load: bool) -> Result<f64, Error> {
+        let ctf = TransferFunction::from_pid(*c)?;
+        let opts = StepOptions::new();
+        let r = if load {
+            load_disturbance_step(&ctf, &self.pade_plant, &opts)?
+        } else {
+            reference_step(&ctf, &self.pade_plant, &opts)?
+        };
+        let yf = r.metrics()?.final_value;
+        let (t, y) = (r.time(), r.output());
+        let f = |k: usize| t[k] * (y[k] - yf).abs();
+        let mut sum = 0.0;
+        let mut k = 0;
+        while k + 1 < t.len() {
+            let h = t[k + 1] - t[k];
+            let uniform = k + 2 < t.len() && ((t[k + 2] - t[k + 1]) - h).abs() <= 1e-9 * h;
+            if uniform {
+                sum += h / 3.0 * (f(k) + 4.0 * f(k + 1) + f(k + 2));
+                k += 2;
+            } else {
+                sum += 0.5 * h * (f(k) + f(k + 1));
+                k += 1;
+            }
+        }
+        Ok(sum)
     }
 
     /// IAE of the load (`load`) or setpoint step of the Padé loop.
@@ -1089,7 +1136,7 @@ impl TuningObjective<StandardPid> for PlantTuning {
         };
         let stability = self.stability(controller);
         g[n] = FEASIBILITY_MARGIN - stability.constraint_margin();
-        if !stability.is_stable() && self.objective != PlantObjective::FlatPhase {
+        if !stability.is_stable() && self.objective.is_time_domain() {
             // The step response of an unstable loop has no IAE; Deb's rules rank by violation.
             return f64::INFINITY;
         }
@@ -1120,7 +1167,7 @@ impl TuningObjective<StandardPid> for PlantTuning {
         } else {
             (None, None)
         };
-        let cost = if !stability.is_stable() && self.objective != PlantObjective::FlatPhase {
+        let cost = if !stability.is_stable() && self.objective.is_time_domain() {
             f64::INFINITY
         } else {
             self.cost(controller, wc).unwrap_or(f64::INFINITY)
