@@ -109,6 +109,7 @@ mod config;
 mod gains;
 mod generic;
 mod parameterisations;
+pub mod plant;
 mod polish;
 mod problem;
 mod study;
@@ -123,6 +124,10 @@ pub use generic::{
 pub use parameterisations::{
     AdrcBandwidths, AdrcLoop, FopidGains, FopidLoop, JointAdrc, JointFopid, adrc_flat_phase,
     fopid_flat_phase,
+};
+pub use plant::{
+    DEFAULT_PADE_ORDER, FilterRule, MAX_PLANT_ORDER, PidBox, PidForm, PidParameterisation,
+    PlantObjective, PlantReport, PlantSpec, PlantTuning, SpecOutcome, TuningPlant, plant_problem,
 };
 pub use polish::{Polished, polish};
 pub use problem::{FEASIBILITY_MARGIN, NUM_CONSTRAINTS, SearchScale, UNANALYSABLE_VIOLATION};
