@@ -197,16 +197,11 @@ impl Drop for StagedDir {
     }
 }
 
-/// Blocks until this process holds the exclusive lock on `file` (released when it is closed).
-#[cfg(unix)]
+/// Blocks until this process holds the exclusive lock on `file` (released when it is closed):
+/// std's [`File::lock`] (flock on Unix, `LockFileEx` on Windows), so the swap is serialised on
+/// every platform.
 fn lock_exclusive(file: &File) -> io::Result<()> {
-    rustix::fs::flock(file, rustix::fs::FlockOperation::LockExclusive).map_err(io::Error::from)
-}
-
-/// Without flock the swap is not serialised (only Unix is supported for concurrent runs).
-#[cfg(not(unix))]
-fn lock_exclusive(_: &File) -> io::Result<()> {
-    Ok(())
+    file.lock()
 }
 
 fn sibling_lock(target: &Path) -> PathBuf {

@@ -10,6 +10,7 @@
 //! | seeds of the Fig. 5 study | [`MAX_SEEDS`] = 100 000 | one tuning run per seed and algorithm |
 //! | RK4 substeps per controller tick | [`MAX_SUBSTEPS`] = 10 000 | |
 //! | controller ticks of one run | [`MIN_TICKS`] = 101 … [`MAX_TICKS`] = 2 000 001 | fewer than 101 samples mean nothing; the reference holds 104 B per tick |
+//! | controller ticks of `simulate` | [`MIN_TICKS`] … [`MAX_STREAMED_TICKS`] = 100 000 001 | streamed: reference, metrics and CSV tick by tick, no memory per tick; bounded by the RK4 steps (and the CSV by the output cap) |
 //! | cost evaluations of a command | [`MAX_EVALUATIONS`] = 10⁸ | about 25 min at 15 µs each |
 //! | RK4 steps of a command | [`MAX_RK4_STEPS`] = 10⁸ | about 13 min at 7.5 µs each |
 //! | memory estimate of a command | [`MAX_MEMORY_BYTES`] = 1 GiB | |
@@ -58,6 +59,9 @@ pub(crate) const MAX_SUBSTEPS: u64 = 10_000;
 pub(crate) const MIN_TICKS: u64 = 101;
 /// Most controller ticks of a tracking run (about 167 kHz over the 12 s of Table III).
 pub(crate) const MAX_TICKS: u64 = 2_000_001;
+/// Most controller ticks of a streamed run (`simulate`, which holds nothing per tick): the
+/// [`MAX_RK4_STEPS`] of one substep per tick.
+pub(crate) const MAX_STREAMED_TICKS: u64 = 100_000_001;
 /// Most cost evaluations of one command.
 pub(crate) const MAX_EVALUATIONS: f64 = 1e8;
 /// Most RK4 steps of one command.
@@ -178,6 +182,11 @@ pub(crate) fn ticks(
 /// # Errors
 /// As [`ticks`].
 pub(crate) fn ticks_over(name: Name, rate: f64, duration: f64) -> Result<u64, LimitError> {
+    ticks_within(name, rate, duration, MAX_TICKS)
+}
+
+/// [`ticks_over`] with `max` ticks at most.
+fn ticks_within(name: Name, rate: f64, duration: f64, max: u64) -> Result<u64, LimitError> {
     let fail = |rule: String| LimitError {
         name: name.clone(),
         value: show(rate),
@@ -188,7 +197,7 @@ pub(crate) fn ticks_over(name: Name, rate: f64, duration: f64) -> Result<u64, Li
     }
     let n = (duration * rate + 1e-9).floor() + 1.0;
     let lo = (MIN_TICKS - 1) as f64 / duration;
-    let hi = (MAX_TICKS - 1) as f64 / duration;
+    let hi = (max - 1) as f64 / duration;
     if n < MIN_TICKS as f64 {
         return Err(fail(format!(
             "gives {n} controller ticks over the {duration} s trajectory, fewer than {MIN_TICKS} \
@@ -196,9 +205,9 @@ pub(crate) fn ticks_over(name: Name, rate: f64, duration: f64) -> Result<u64, Li
             show(lo)
         )));
     }
-    if n > MAX_TICKS as f64 {
+    if n > max as f64 {
         return Err(fail(format!(
-            "gives {} controller ticks over the {duration} s trajectory, more than {MAX_TICKS} \
+            "gives {} controller ticks over the {duration} s trajectory, more than {max} \
              (a rate of at most {} Hz)",
             show(n),
             show(hi)
@@ -207,10 +216,11 @@ pub(crate) fn ticks_over(name: Name, rate: f64, duration: f64) -> Result<u64, Li
     Ok(n as u64)
 }
 
-/// The caps of one tracking run of `scenario` at `rate` Hz with `substeps` RK4 steps per tick,
-/// holding (and writing as CSV) the time series with `series`: the ticks, the substeps, and the
-/// run's work, memory and output. Call it before the scenario is given the new timing (the
-/// reference is sampled at the rate).
+/// The caps of one **streamed** tracking run (`simulate`: the reference sampled tick by tick,
+/// metrics on the fly, CSV rows written as they come; nothing held per tick) of `scenario` at
+/// `rate` Hz with `substeps` RK4 steps per tick, writing the CSV with `csv`: the ticks (up to
+/// [`MAX_STREAMED_TICKS`]), the substeps, and the run's work and output. Its memory does not
+/// grow with the ticks.
 ///
 /// # Errors
 /// [`LimitError`] naming the rate or the substeps as the user wrote them.
@@ -218,12 +228,13 @@ pub(crate) fn check_simulation(
     scenario: &delta_pid::simulation::Scenario,
     (rate_name, rate): (Name, f64),
     (substeps_name, substeps): (Name, u32),
-    series: bool,
+    csv: bool,
 ) -> Result<(), LimitError> {
-    let n = ticks(rate_name.clone(), rate, scenario.trajectory())?;
+    let (path, _) = scenario.trajectory().clone().into_parts();
+    let n = ticks_within(rate_name.clone(), rate, path.duration(), MAX_STREAMED_TICKS)?;
     count(substeps_name.clone(), u64::from(substeps), 1, MAX_SUBSTEPS)?;
-    let csv = if series { CSV_BYTES_PER_TICK } else { 0.0 };
-    Estimate::tracking(n, substeps, series)
+    let csv = if csv { CSV_BYTES_PER_TICK } else { 0.0 };
+    Estimate::streamed_tracking(n, substeps)
         .writes(n as f64 * csv)
         .driven_by([rate_name, substeps_name])
         .check()
@@ -327,6 +338,15 @@ impl Estimate {
                     } else {
                         REFERENCE_BYTES_PER_TICK
                     }),
+            ..Self::default()
+        }
+    }
+
+    /// One streamed tracking run (see [`check_simulation`]): `ticks × substeps` RK4 steps, no
+    /// memory per tick.
+    pub(crate) fn streamed_tracking(ticks: u64, substeps: u32) -> Self {
+        Self {
+            rk4_steps: ticks as f64 * f64::from(substeps),
             ..Self::default()
         }
     }

@@ -9,9 +9,13 @@ use crate::SimError;
 use crate::backlash::{BacklashDrive, Drive, Rigid};
 use crate::inputs::{MeasurementNoise, NoDisturbance, NoNoise, TorqueDisturbance};
 use crate::law::ControlLaw;
-use crate::output::{MetricsAccumulator, SeriesRow, SimulationResult, TimeSeries};
+use crate::output::{
+    MetricsAccumulator, SeriesRow, SeriesSink, SimulationResult, TimeSeries, TrackingMetrics,
+};
 use crate::plant::Plant;
-use crate::reference::ReferenceTrack;
+use crate::reference::{
+    ReferencePoint, ReferenceSource, ReferenceTrack, check_point, check_spacing,
+};
 use crate::timing::check_substeps;
 
 /// Default largest |qi| (rad) before a run reports [`SimError::Diverged`]: π, half a turn away
@@ -244,21 +248,134 @@ where
         &mut self,
         law: &mut C,
     ) -> Result<SimulationResult<N, D>, SimError> {
+        let reference = self.reference;
+        let mut series = self
+            .record
+            .then(|| TimeSeries::with_capacity(reference.points().len()));
+        let points = reference.points().iter().map(|p| Ok(*p));
+        let metrics = self.run_over(law, reference.rate(), points, &mut series)?;
+        Ok(SimulationResult { metrics, series })
+    }
+
+    /// Runs the closed loop with `law` over the streamed `reference` (its points produced tick
+    /// by tick, not the set-up's [`ReferenceTrack`]), handing each tick's [`SeriesRow`] to
+    /// `sink` as it is produced and accumulating the metrics on the fly: memory does not grow
+    /// with the number of ticks (`with_series` is not used). Over the points of the set-up's own
+    /// reference with a [`TimeSeries`] sink, the metrics and rows are those of
+    /// [`Simulation::run`] bit for bit.
+    ///
+    /// ```
+    /// # use robot_sim::delta_dynamics::{DynamicsError, DynamicsModel, DynamicsTerms};
+    /// # use robot_sim::ctc_control::{JointMeasurement, JointReference};
+    /// # use robot_sim::nalgebra::{SMatrix, SVector, Vector1};
+    /// # use robot_sim::{ControlLaw, ModelPlant, NoTaskSpace, ReferencePoint, ReferenceTrack, Simulation, TimeSeries};
+    /// # struct PointMass;
+    /// # impl DynamicsModel<1> for PointMass {
+    /// #     fn terms(&self, _: &Vector1<f64>, _: &Vector1<f64>) -> Result<DynamicsTerms<1>, DynamicsError> {
+    /// #         Ok(DynamicsTerms { mass: SMatrix::identity(), coriolis: SMatrix::zeros(), gravity: SVector::zeros() })
+    /// #     }
+    /// # }
+    /// # struct Pd;
+    /// # impl ControlLaw<1> for Pd {
+    /// #     type Error = std::convert::Infallible;
+    /// #     fn reset(&mut self) {}
+    /// #     fn torque(&mut self, m: &JointMeasurement<1>, r: &JointReference<1>) -> Result<Vector1<f64>, Self::Error> {
+    /// #         Ok((r.position - m.position) * 100.0 - m.velocity * 20.0)
+    /// #     }
+    /// # }
+    /// let points: Vec<_> = (0..=1000).map(|k| ReferencePoint {
+    ///     time: k as f64 * 1e-3, theta: Vector1::new(0.1), theta_dot: Vector1::zeros(),
+    ///     theta_ddot: Vector1::zeros(), position: SVector::<f64, 0>::zeros(),
+    /// }).collect();
+    /// let reference = ReferenceTrack::new(1000.0, points)?;
+    /// let plant = ModelPlant::new(PointMass, NoTaskSpace);
+    /// let held = Simulation::new(&plant, &reference).with_series(true).run(&mut Pd)?;
+    /// let mut rows = TimeSeries::default();
+    /// let streamed = Simulation::new(&plant, &reference).run_streaming(&mut Pd, &reference, &mut rows)?;
+    /// assert_eq!(streamed, held.metrics);
+    /// assert_eq!(Some(rows), held.series);
+    /// # Ok::<(), robot_sim::SimError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Simulation::run`]; [`SimError::InvalidParameter`] (`"control_rate"`, `"reference"`)
+    /// for a bad rate, no points, a non-finite point or ticks not `1/rate` apart;
+    /// [`SimError::ReferenceFailed`] when the source fails and [`SimError::SinkFailed`] when the
+    /// sink does, each with the simulated time.
+    pub fn run_streaming<C, R, S>(
+        &mut self,
+        law: &mut C,
+        reference: &R,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics<N, D>, SimError>
+    where
+        C: ControlLaw<N>,
+        R: ReferenceSource<N, D>,
+        S: SeriesSink<N, D>,
+    {
+        let rate = SimError::check_positive(
+            "control_rate",
+            reference.rate(),
+            "must be finite and > 0 (Hz)",
+        )?;
+        let mut previous: Option<ReferencePoint<N, D>> = None;
+        let points = reference.points().map(move |p| {
+            let p = p.map_err(|source| SimError::ReferenceFailed {
+                time: previous.map_or(f64::NAN, |q| q.time),
+                source: Box::new(source),
+            })?;
+            check_point(&p)?;
+            if let Some(q) = &previous {
+                check_spacing(q, &p, rate)?;
+            }
+            previous = Some(p);
+            Ok(p)
+        });
+        self.run_over(law, rate, points, sink)
+    }
+
+    /// The loop over `points` at `rate` Hz, rows to `sink`, with the set-up's drive.
+    fn run_over<C, I, S>(
+        &mut self,
+        law: &mut C,
+        rate: f64,
+        points: I,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics<N, D>, SimError>
+    where
+        C: ControlLaw<N>,
+        I: Iterator<Item = Result<ReferencePoint<N, D>, SimError>>,
+        S: SeriesSink<N, D>,
+    {
         match self.backlash {
-            None => self.run_with_drive(&Rigid, law),
-            Some(drive) => self.run_with_drive(&drive, law),
+            None => self.run_with_drive(&Rigid, law, rate, points, sink),
+            Some(drive) => self.run_with_drive(&drive, law, rate, points, sink),
         }
     }
 
     /// The loop of [`Simulation::run`] with the drive `drive` between the torque and the link.
-    fn run_with_drive<Dr: Drive<N>, C: ControlLaw<N>>(
+    fn run_with_drive<Dr, C, I, S>(
         &mut self,
         drive: &Dr,
         law: &mut C,
-    ) -> Result<SimulationResult<N, D>, SimError> {
-        let points = self.reference.points();
-        let start = points[0]; // a reference is never empty (checked when built)
-        let h = 1.0 / (self.reference.rate() * f64::from(self.substeps));
+        rate: f64,
+        mut points: I,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics<N, D>, SimError>
+    where
+        Dr: Drive<N>,
+        C: ControlLaw<N>,
+        I: Iterator<Item = Result<ReferencePoint<N, D>, SimError>>,
+        S: SeriesSink<N, D>,
+    {
+        let Some(start) = points.next().transpose()? else {
+            return Err(SimError::InvalidParameter {
+                name: "reference",
+                value: 0.0,
+                reason: "has no samples",
+            });
+        };
+        let h = 1.0 / (rate * f64::from(self.substeps));
         let mut theta = start.theta;
         let mut dtheta = SVector::zeros();
         let mut motor = drive.start(&theta);
@@ -266,10 +383,8 @@ where
         law.reset();
 
         let mut metrics = MetricsAccumulator::default();
-        let mut series = self.record.then(|| TimeSeries::with_capacity(points.len()));
-        let last = points.len() - 1;
-
-        for (k, r) in points.iter().enumerate() {
+        let mut r = start;
+        loop {
             let t = r.time;
             let here = self
                 .plant
@@ -291,20 +406,22 @@ where
                         source: Box::new(source),
                     })?;
 
-            if let Some(s) = series.as_mut() {
-                s.push(SeriesRow {
-                    time: t,
-                    theta_desired: r.theta,
-                    theta,
-                    joint_error,
-                    torque: tau,
-                    position_desired: r.position,
-                    position: here.position,
-                });
-            }
-            if k == last {
+            sink.push(&SeriesRow {
+                time: t,
+                theta_desired: r.theta,
+                theta,
+                joint_error,
+                torque: tau,
+                position_desired: r.position,
+                position: here.position,
+            })
+            .map_err(|source| SimError::SinkFailed {
+                time: t,
+                source: Box::new(source),
+            })?;
+            let Some(next) = points.next().transpose()? else {
                 break;
-            }
+            };
             for j in 0..self.substeps {
                 let ts = t + f64::from(j) * h;
                 let first = (j == 0).then_some(&here.terms);
@@ -319,15 +436,12 @@ where
                     first,
                 )?;
             }
-            let next = points[k + 1].time;
-            self.check_state(next, &theta, &dtheta)?;
-            drive.check(next, &motor, self.max_angle, self.max_rate)?;
-            self.check_limits(next, &theta)?;
+            self.check_state(next.time, &theta, &dtheta)?;
+            drive.check(next.time, &motor, self.max_angle, self.max_rate)?;
+            self.check_limits(next.time, &theta)?;
+            r = next;
         }
-        Ok(SimulationResult {
-            metrics: metrics.finish(),
-            series,
-        })
+        Ok(metrics.finish())
     }
 
     /// `Err(Diverged)` if a coordinate or rate is non-finite or beyond its bound.

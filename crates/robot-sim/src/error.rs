@@ -65,6 +65,23 @@ pub enum SimError {
         /// [`CtcError`](ctc_control::CtcError); downcast to inspect it).
         source: Box<dyn std::error::Error + Send + Sync>,
     },
+    /// A streamed reference ([`ReferenceSource`](crate::ReferenceSource)) could not produce its
+    /// next point.
+    #[error("reference failed after t = {time} s: {source}")]
+    ReferenceFailed {
+        /// Simulated time (s) of the last tick that had its point.
+        time: f64,
+        /// What the source reported.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// The [`SeriesSink`](crate::SeriesSink) of a streaming run refused a row.
+    #[error("series sink failed at t = {time} s: {source}")]
+    SinkFailed {
+        /// Simulated time (s) of the row.
+        time: f64,
+        /// What the sink reported (downcast to inspect it).
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
 }
 
 impl SimError {

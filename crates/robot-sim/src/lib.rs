@@ -26,7 +26,7 @@ pub use inputs::{
 };
 pub use law::ControlLaw;
 pub use nalgebra;
-pub use output::{SeriesRow, SimulationResult, TimeSeries, TrackingMetrics};
+pub use output::{SeriesRow, SeriesSink, SimulationResult, TimeSeries, TrackingMetrics};
 pub use plant::{ModelPlant, NoTaskSpace, Plant, PlantEvaluation, TaskMap};
-pub use reference::{ReferencePoint, ReferenceTrack};
+pub use reference::{ReferencePoint, ReferenceSource, ReferenceTrack};
 pub use timing::Timing;

@@ -103,6 +103,102 @@ impl<const N: usize, const D: usize> SeriesRow<N, D> {
     pub fn position_error(&self) -> SVector<f64, D> {
         self.position_desired - self.position
     }
+
+    /// Writes the row as one CSV line (the columns of [`TimeSeries::csv_header`], Rust's
+    /// shortest round-trip notation) to the caller's writer: what [`TimeSeries::write_csv`]
+    /// writes per row, for a [`SeriesSink`] that writes the rows as they are produced.
+    ///
+    /// # Errors
+    /// Whatever `out` reports.
+    pub fn write_csv<W: Write>(&self, mut out: W) -> std::io::Result<()> {
+        write!(out, "{}", self.time)?;
+        for v in [
+            &self.theta_desired,
+            &self.theta,
+            &self.joint_error,
+            &self.torque,
+        ] {
+            for x in v.iter() {
+                write!(out, ",{x}")?;
+            }
+        }
+        for v in [&self.position_desired, &self.position] {
+            for x in v.iter() {
+                write!(out, ",{x}")?;
+            }
+        }
+        writeln!(out)
+    }
+}
+
+/// Where [`Simulation::run_streaming`](crate::Simulation::run_streaming) puts each
+/// [`SeriesRow`] as it is produced, one per controller tick in time order, so that a run of any
+/// length needs no series in memory (the metrics are accumulated on the fly). The library does
+/// no I/O: the caller's sink writes, counts or keeps the rows.
+///
+/// Implemented by [`TimeSeries`] (keeps them), by `()` (drops them: metrics only) and by
+/// `Option<S>` (`None` drops them).
+///
+/// ```
+/// use robot_sim::{SeriesRow, SeriesSink};
+/// /// Counts the rows and keeps the largest |e1|.
+/// #[derive(Default)]
+/// struct Peak { rows: usize, peak: f64 }
+/// impl SeriesSink<1, 0> for Peak {
+///     type Error = std::convert::Infallible;
+///     fn push(&mut self, row: &SeriesRow<1, 0>) -> Result<(), Self::Error> {
+///         self.rows += 1;
+///         self.peak = self.peak.max(row.joint_error[0].abs());
+///         Ok(())
+///     }
+/// }
+/// ```
+pub trait SeriesSink<const N: usize, const D: usize> {
+    /// What a failed [`SeriesSink::push`] reports (the run stops with
+    /// [`SimError::SinkFailed`](crate::SimError::SinkFailed)).
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// Takes the row of one tick.
+    ///
+    /// # Errors
+    /// The sink's own (e.g. a full disk); the run stops there.
+    fn push(&mut self, row: &SeriesRow<N, D>) -> Result<(), Self::Error>;
+}
+
+impl<const N: usize, const D: usize> SeriesSink<N, D> for () {
+    type Error = core::convert::Infallible;
+    #[inline]
+    fn push(&mut self, _: &SeriesRow<N, D>) -> Result<(), Self::Error> {
+        Ok(())
+    }
+}
+
+impl<const N: usize, const D: usize> SeriesSink<N, D> for TimeSeries<N, D> {
+    type Error = core::convert::Infallible;
+    #[inline]
+    fn push(&mut self, row: &SeriesRow<N, D>) -> Result<(), Self::Error> {
+        self.rows.push(*row);
+        Ok(())
+    }
+}
+
+impl<S: SeriesSink<N, D>, const N: usize, const D: usize> SeriesSink<N, D> for Option<S> {
+    type Error = S::Error;
+    #[inline]
+    fn push(&mut self, row: &SeriesRow<N, D>) -> Result<(), Self::Error> {
+        match self {
+            Some(s) => s.push(row),
+            None => Ok(()),
+        }
+    }
+}
+
+impl<S: SeriesSink<N, D> + ?Sized, const N: usize, const D: usize> SeriesSink<N, D> for &mut S {
+    type Error = S::Error;
+    #[inline]
+    fn push(&mut self, row: &SeriesRow<N, D>) -> Result<(), Self::Error> {
+        (**self).push(row)
+    }
 }
 
 /// The time series of a run, one [`SeriesRow`] per controller tick.
@@ -122,11 +218,6 @@ impl<const N: usize, const D: usize> TimeSeries<N, D> {
         Self {
             rows: Vec::with_capacity(capacity),
         }
-    }
-
-    #[inline]
-    pub(crate) fn push(&mut self, row: SeriesRow<N, D>) {
-        self.rows.push(row);
     }
 
     /// The rows, in time order.
@@ -194,18 +285,7 @@ impl<const N: usize, const D: usize> TimeSeries<N, D> {
     pub fn write_csv<W: Write>(&self, mut out: W) -> std::io::Result<()> {
         writeln!(out, "{}", Self::csv_header())?;
         for r in &self.rows {
-            write!(out, "{}", r.time)?;
-            for v in [&r.theta_desired, &r.theta, &r.joint_error, &r.torque] {
-                for x in v.iter() {
-                    write!(out, ",{x}")?;
-                }
-            }
-            for v in [&r.position_desired, &r.position] {
-                for x in v.iter() {
-                    write!(out, ",{x}")?;
-                }
-            }
-            writeln!(out)?;
+            r.write_csv(&mut out)?;
         }
         out.flush()
     }
@@ -255,7 +335,7 @@ mod tests {
     fn csv_round_trips() {
         let mut s = TimeSeries::<3, 3>::with_capacity(2);
         let v = Vector3::new(0.1, -0.2, 1.0 / 3.0);
-        s.push(SeriesRow {
+        s.push(&SeriesRow {
             time: 0.001,
             theta_desired: v,
             theta: v * 2.0,
@@ -263,7 +343,8 @@ mod tests {
             torque: v * 3.0,
             position_desired: v * 4.0,
             position: v * 5.0,
-        });
+        })
+        .unwrap();
         let mut buf = Vec::new();
         s.write_csv(&mut buf).unwrap();
         let text = String::from_utf8(buf).unwrap();

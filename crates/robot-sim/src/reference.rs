@@ -73,21 +73,10 @@ impl<const N: usize, const D: usize> ReferenceTrack<N, D> {
             return Err(bad(0.0, "has no samples"));
         }
         for p in points.iter() {
-            let finite = p.time.is_finite()
-                && p.theta.iter().all(|x| x.is_finite())
-                && p.theta_dot.iter().all(|x| x.is_finite())
-                && p.theta_ddot.iter().all(|x| x.is_finite())
-                && p.position.iter().all(|x| x.is_finite());
-            if !finite {
-                return Err(bad(p.time, "has a non-finite entry at this time"));
-            }
+            check_point(p)?;
         }
-        // Ticks 1/rate apart, to a relative 1e-6 of the period (the zero-order hold and the
-        // integrator step assume it).
         for w in points.windows(2) {
-            if ((w[1].time - w[0].time) * rate - 1.0).abs() > 1e-6 {
-                return Err(bad(w[1].time, "ticks must be 1/rate apart"));
-            }
+            check_spacing(&w[0], &w[1], rate)?;
         }
         Ok(Self { rate, points })
     }
@@ -102,5 +91,90 @@ impl<const N: usize, const D: usize> ReferenceTrack<N, D> {
     #[must_use]
     pub fn rate(&self) -> f64 {
         self.rate
+    }
+}
+
+/// `Err` unless every entry of `p` is finite.
+pub(crate) fn check_point<const N: usize, const D: usize>(
+    p: &ReferencePoint<N, D>,
+) -> Result<(), SimError> {
+    let finite = p.time.is_finite()
+        && p.theta.iter().all(|x| x.is_finite())
+        && p.theta_dot.iter().all(|x| x.is_finite())
+        && p.theta_ddot.iter().all(|x| x.is_finite())
+        && p.position.iter().all(|x| x.is_finite());
+    if finite {
+        Ok(())
+    } else {
+        Err(SimError::InvalidParameter {
+            name: "reference",
+            value: p.time,
+            reason: "has a non-finite entry at this time",
+        })
+    }
+}
+
+/// `Err` unless `next` is `1/rate` after `prev`, to a relative 1e-6 of the period (the
+/// zero-order hold and the integrator step assume it).
+pub(crate) fn check_spacing<const N: usize, const D: usize>(
+    prev: &ReferencePoint<N, D>,
+    next: &ReferencePoint<N, D>,
+    rate: f64,
+) -> Result<(), SimError> {
+    if ((next.time - prev.time) * rate - 1.0).abs() > 1e-6 {
+        Err(SimError::InvalidParameter {
+            name: "reference",
+            value: next.time,
+            reason: "ticks must be 1/rate apart",
+        })
+    } else {
+        Ok(())
+    }
+}
+
+/// A reference produced tick by tick instead of held: the input of
+/// [`Simulation::run_streaming`](crate::Simulation::run_streaming), so that a run of any number
+/// of ticks holds no reference in memory (a [`ReferenceTrack`] holds 13 numbers per tick). Each
+/// point is checked as it comes, as [`ReferenceTrack::new`] checks them all (finite, `1/rate`
+/// apart); an empty source is refused.
+///
+/// ```
+/// use robot_sim::{ReferencePoint, ReferenceSource};
+/// use robot_sim::nalgebra::{SVector, Vector1};
+/// /// θd = 0 at `rate` Hz over [0, 1] s, computed on demand.
+/// struct Rest { rate: f64 }
+/// impl ReferenceSource<1, 0> for Rest {
+///     type Error = std::convert::Infallible;
+///     fn rate(&self) -> f64 { self.rate }
+///     fn points(&self) -> impl Iterator<Item = Result<ReferencePoint<1, 0>, Self::Error>> + '_ {
+///         (0..=self.rate as u64).map(move |k| Ok(ReferencePoint {
+///             time: k as f64 / self.rate, theta: Vector1::zeros(), theta_dot: Vector1::zeros(),
+///             theta_ddot: Vector1::zeros(), position: SVector::zeros(),
+///         }))
+///     }
+/// }
+/// assert_eq!(Rest { rate: 100.0 }.points().count(), 101);
+/// ```
+pub trait ReferenceSource<const N: usize, const D: usize> {
+    /// What a point that cannot be produced reports (the run stops with
+    /// [`SimError::ReferenceFailed`]).
+    type Error: std::error::Error + Send + Sync + 'static;
+
+    /// The controller rate of the ticks (Hz, finite and > 0).
+    fn rate(&self) -> f64;
+
+    /// The points, in time order, from the first tick; a fresh iterator each call.
+    fn points(&self) -> impl Iterator<Item = Result<ReferencePoint<N, D>, Self::Error>> + '_;
+}
+
+impl<const N: usize, const D: usize> ReferenceSource<N, D> for ReferenceTrack<N, D> {
+    type Error = core::convert::Infallible;
+
+    fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    fn points(&self) -> impl Iterator<Item = Result<ReferencePoint<N, D>, Self::Error>> + '_ {
+        self.points.iter().copied().map(Ok)
     }
 }

@@ -10,7 +10,7 @@ use delta_pid::controllers::{
     ControllerError, EQ23_FILTER_RATIO, FractionalPid, LinearAdrc, OustaloupBand, ROBUST_PID_EQ32,
 };
 use delta_pid::freqspec::{DoubleIntegrator, LoopSpec, Series, SpecReport};
-use delta_pid::simulation::{JointController, Scenario, SimulationResult};
+use delta_pid::simulation::{JointController, Scenario, SeriesSink, TrackingMetrics};
 use delta_pid::swarm_opt::AnyAlgorithm;
 use delta_pid::tuning::{
     AdrcBandwidths, FopidGains, TuningProblem, adrc_flat_phase, fopid_flat_phase, tune_problem,
@@ -285,13 +285,16 @@ pub(crate) enum SimulateChoice {
 }
 
 impl SimulateChoice {
-    /// Runs it on `scenario`.
-    pub(crate) fn run(&self, scenario: &Scenario) -> Result<SimulationResult, CliError> {
+    /// Runs it on `scenario`, streamed: the rows go to `sink` as they are produced.
+    pub(crate) fn run_streaming<S: SeriesSink<3, 3>>(
+        &self,
+        scenario: &Scenario,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics, delta_pid::Error> {
         match self {
-            Self::Joint(c) => scenario.run_joint_controller(c),
-            Self::PlainAdrc(a, r) => scenario.run_plain_adrc(*a, *r, None),
+            Self::Joint(c) => scenario.run_joint_controller_streaming(c, sink),
+            Self::PlainAdrc(a, r) => scenario.run_plain_adrc_streaming(*a, *r, None, sink),
         }
-        .map_err(CliError::failed)
     }
 
     /// The first line of the table.

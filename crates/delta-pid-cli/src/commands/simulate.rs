@@ -2,13 +2,18 @@
 
 use clap::{Args, ValueEnum};
 use delta_pid::control::FeedForward;
-use delta_pid::simulation::{Controller, Scenario, ScenarioKind, Timing, TrackingMetrics};
+use std::io::{self, Write};
+
+use delta_pid::simulation::{
+    CSV_HEADER, Controller, JointController, Scenario, ScenarioKind, SeriesRow, SeriesSink, Timing,
+    TrackingMetrics,
+};
 use serde_json::json;
 
 use crate::Output;
 use crate::args::{ConfigArg, parallel_pid, parse_list, standard_pid};
 use crate::atomic::StagedFile;
-use crate::commands::controller_choice::{self, BeyondPidArgs};
+use crate::commands::controller_choice::{self, BeyondPidArgs, SimulateChoice};
 use crate::error::CliError;
 use crate::limits::Name;
 
@@ -198,41 +203,72 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
         args.csv.is_some(),
     )?;
     if args.control_rate.is_some() || args.substeps.is_some() {
+        // The run streams its reference: no sampling here, whatever the rate.
         let timing = Timing::new(rate, substeps).map_err(CliError::invalid)?;
-        s = s.with_timing(timing).map_err(CliError::invalid)?;
+        s = s.with_streamed_timing(timing).map_err(CliError::invalid)?;
     }
     if args.feedforward {
         s = s.with_feed_forward(FeedForward::DesiredAcceleration);
     }
-    Ok(s.with_series(args.csv.is_some()))
+    Ok(s)
 }
 
 /// `delta-pid simulate`.
 pub(crate) fn run(args: &SimulateArgs) -> Output {
-    let choice = controller_choice::simulate_choice(args)?;
-    let pid = match choice {
-        Some(_) => None,
-        None => Some(controller(args)?),
+    let (choice, description) = match controller_choice::simulate_choice(args)? {
+        Some(choice) => {
+            let description = choice.describe();
+            (choice, description)
+        }
+        None => {
+            let pid = controller(args)?;
+            let description = describe(&pid);
+            (
+                SimulateChoice::Joint(JointController::Pid(pid)),
+                description,
+            )
+        }
     };
     let scenario = scenario(args)?;
-    // A bad --csv is refused before the run; the file appears whole or not at all.
-    let csv = args
-        .csv
-        .as_deref()
-        .map(|p| StagedFile::begin("--csv", p))
-        .transpose()?;
-    let (result, description) = match (choice, pid) {
-        (Some(choice), _) => (choice.run(&scenario)?, choice.describe()),
-        (None, Some(controller)) => (
-            scenario.run(&controller).map_err(CliError::failed)?,
-            describe(&controller),
-        ),
-        (None, None) => unreachable!("a PID is built whenever no other controller is chosen"),
+    // A bad --csv is refused before the run; the file appears whole or not at all. The run is
+    // streamed (issue #14, item 2): the reference is sampled tick by tick, the metrics are
+    // accumulated on the fly and each CSV row is written as it is produced, so memory does not
+    // grow with the ticks.
+    let metrics = match args.csv.as_deref() {
+        None => choice
+            .run_streaming(&scenario, &mut ())
+            .map_err(CliError::failed)?,
+        Some(path) => {
+            let csv = StagedFile::begin("--csv", path)?;
+            let mut outcome = None;
+            let written = csv.commit(|w| {
+                writeln!(w, "{CSV_HEADER}")?;
+                let mut sink = CsvRows {
+                    out: w,
+                    failed: None,
+                };
+                let run = choice.run_streaming(&scenario, &mut sink);
+                match (run, sink.failed) {
+                    (_, Some(e)) => Err(e),
+                    (Ok(m), None) => {
+                        outcome = Some(Ok(m));
+                        Ok(())
+                    }
+                    (Err(e), None) => {
+                        outcome = Some(Err(e));
+                        Err(io::Error::other("the run failed"))
+                    }
+                }
+            });
+            match (outcome, written) {
+                (Some(Err(e)), _) => return Err(CliError::failed(e)),
+                (_, Err(e)) => return Err(e),
+                (Some(Ok(m)), Ok(())) => m,
+                (None, Ok(())) => unreachable!("the run's outcome is kept whenever it commits"),
+            }
+        }
     };
-    if let (Some(csv), Some(series)) = (csv, &result.series) {
-        csv.commit(|w| series.write_csv(w))?;
-    }
-    let m = &result.metrics;
+    let m = &metrics;
     if args.json {
         return Ok(format!(
             "{}\n",
@@ -245,6 +281,28 @@ pub(crate) fn run(args: &SimulateArgs) -> Output {
         ));
     }
     Ok(table(&scenario, &description, m))
+}
+
+/// The CSV sink of a streamed run: each row written as it is produced; the first write error is
+/// kept (for the message naming the file) and stops the run.
+struct CsvRows<'w> {
+    out: &'w mut dyn Write,
+    failed: Option<io::Error>,
+}
+
+/// A row that could not be written (the error itself is kept in [`CsvRows::failed`]).
+#[derive(Debug, thiserror::Error)]
+#[error("the CSV row could not be written")]
+struct RowNotWritten;
+
+impl SeriesSink<3, 3> for CsvRows<'_> {
+    type Error = RowNotWritten;
+    fn push(&mut self, row: &SeriesRow) -> Result<(), RowNotWritten> {
+        row.write_csv(&mut *self.out).map_err(|e| {
+            self.failed = Some(e);
+            RowNotWritten
+        })
+    }
 }
 
 /// The PID's name and gains, as the table's header shows them.

@@ -9,11 +9,11 @@ use ctc_control::{
 };
 use delta_dynamics::{DeltaDynamics, DynamicsModel};
 use nalgebra::SVector;
-use robot_sim::ControlLaw;
+use robot_sim::{ControlLaw, SeriesSink};
 
-use super::SimulationResult;
 use super::controller::Controller;
 use super::scenario::Scenario;
+use super::{SimulationResult, TrackingMetrics};
 use crate::Error;
 use crate::controllers::{FractionalPid, LinearAdrc, OustaloupBand};
 
@@ -85,17 +85,43 @@ impl Scenario {
         &self,
         controller: &JointController,
     ) -> Result<SimulationResult, Error> {
+        self.run_joint_controller_into(controller, None::<&mut ()>)
+    }
+
+    /// [`Scenario::run_joint_controller`], streamed into `sink` (see
+    /// [`Scenario::run_with_streaming`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_joint_controller`] and [`Scenario::run_with_streaming`].
+    pub fn run_joint_controller_streaming<S: SeriesSink<3, 3>>(
+        &self,
+        controller: &JointController,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics, Error> {
+        Ok(self
+            .run_joint_controller_into(controller, Some(sink))?
+            .metrics)
+    }
+
+    fn run_joint_controller_into<S: SeriesSink<3, 3>>(
+        &self,
+        controller: &JointController,
+        sink: Option<&mut S>,
+    ) -> Result<SimulationResult, Error> {
         let t = self.timing().control_period();
         match *controller {
-            JointController::Pid(c) => {
-                self.run_with(JointPids::<3>::uniform(DiscretePid::new(c.gains(), t)?))
-            }
-            JointController::Fopid { gains, band } => self.run_with(
-                JointFractionalPids::<3>::uniform(DiscreteFractionalPid::new(gains, band, t)?),
+            JointController::Pid(c) => self.run_with_into(
+                JointPids::<3>::uniform(DiscretePid::new(c.gains(), t)?),
+                sink,
             ),
-            JointController::Adrc { design, reference } => self.run_with(JointAdrcs::<3>::uniform(
-                DiscreteAdrc::new(design, t)?.with_reference(reference),
-            )),
+            JointController::Fopid { gains, band } => self.run_with_into(
+                JointFractionalPids::<3>::uniform(DiscreteFractionalPid::new(gains, band, t)?),
+                sink,
+            ),
+            JointController::Adrc { design, reference } => self.run_with_into(
+                JointAdrcs::<3>::uniform(DiscreteAdrc::new(design, t)?.with_reference(reference)),
+                sink,
+            ),
         }
     }
 
@@ -113,6 +139,33 @@ impl Scenario {
         reference: AdrcReference,
         torque_limit: Option<TorqueLimit<3>>,
     ) -> Result<SimulationResult, Error> {
+        self.run_plain_adrc_into(design, reference, torque_limit, None::<&mut ()>)
+    }
+
+    /// [`Scenario::run_plain_adrc`], streamed into `sink` (see
+    /// [`Scenario::run_with_streaming`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_plain_adrc`] and [`Scenario::run_with_streaming`].
+    pub fn run_plain_adrc_streaming<S: SeriesSink<3, 3>>(
+        &self,
+        design: LinearAdrc,
+        reference: AdrcReference,
+        torque_limit: Option<TorqueLimit<3>>,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics, Error> {
+        Ok(self
+            .run_plain_adrc_into(design, reference, torque_limit, Some(sink))?
+            .metrics)
+    }
+
+    fn run_plain_adrc_into<S: SeriesSink<3, 3>>(
+        &self,
+        design: LinearAdrc,
+        reference: AdrcReference,
+        torque_limit: Option<TorqueLimit<3>>,
+        sink: Option<&mut S>,
+    ) -> Result<SimulationResult, Error> {
         let model = DeltaDynamics::new(*self.trajectory().geometry(), *self.model_parameters());
         let start = self.reference().points()[0].theta;
         let mass = model.terms(&start, &SVector::zeros())?.mass;
@@ -126,7 +179,13 @@ impl Scenario {
             laws: JointAdrcs::new(laws),
             torque_limit,
         };
-        self.run_control(&mut plain)
+        match sink {
+            None => self.run_control(&mut plain),
+            Some(sink) => Ok(SimulationResult {
+                metrics: self.run_control_streaming(&mut plain, sink)?,
+                series: None,
+            }),
+        }
     }
 }
 

@@ -86,12 +86,12 @@ pub use inputs::{
     DEFAULT_NOISE_SEED, TABLE_VI_NOISE_AMPLITUDE, table_vi_disturbance, table_vi_noise,
 };
 pub use joint_controller::{JointController, PlainAdrc};
-pub use reference::sample_reference;
+pub use reference::{StreamedReference, sample_reference};
 pub use robot_sim::{
     BacklashDrive, ControlLaw, DIVERGENCE_ANGLE, DIVERGENCE_RATE, DigitalLaw, EncoderQuantisation,
     FnDisturbance, FnNoise, FrictionPlant, GearBacklash, JointFriction, LoopEffects,
-    MeasurementNoise, ModelPlant, NoDisturbance, NoNoise, Plant, SimError, Simulation,
-    StribeckFriction, TaskMap, Timing, TorqueDisturbance, TorqueRateLimit,
+    MeasurementNoise, ModelPlant, NoDisturbance, NoNoise, Plant, ReferenceSource, SeriesSink,
+    SimError, Simulation, StribeckFriction, TaskMap, Timing, TorqueDisturbance, TorqueRateLimit,
 };
 pub use scenario::{
     GearedJoint, PublishedRms, Scenario, ScenarioKind, TABLE_IV_ANGEL_VIOLA, TABLE_IV_ROBUST_PID,

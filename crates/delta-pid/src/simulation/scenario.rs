@@ -6,7 +6,8 @@ use delta_dynamics::{DeltaDynamics, DeltaParameters};
 use delta_kinematics::DeltaGeometry;
 use robot_sim::{
     BacklashDrive, ControlLaw, DigitalLaw, EncoderQuantisation, FrictionPlant, GearBacklash,
-    JointFriction, LoopEffects, Plant, Simulation, TorqueRateLimit, check_noise_amplitude,
+    JointFriction, LoopEffects, Plant, SeriesSink, Simulation, TorqueRateLimit,
+    check_noise_amplitude,
 };
 use traj_plan::joint::JointTrajectory;
 use traj_plan::{CartesianPath, ModifiedTrapezoid, TABLE_III, Waypoint};
@@ -14,8 +15,10 @@ use traj_plan::{CartesianPath, ModifiedTrapezoid, TABLE_III, Waypoint};
 use super::controller::Controller;
 use super::delta::{DeltaPlant, SharedKinematics, SharedState, SharingPlant};
 use super::inputs::{DEFAULT_NOISE_SEED, TABLE_VI_NOISE_AMPLITUDE, table_vi_disturbance};
-use super::reference::sample_reference;
-use super::{ReferenceTrack, SimulationResult, SinusoidalDisturbance, Timing, UniformNoise};
+use super::reference::{StreamedReference, sample_reference};
+use super::{
+    ReferenceTrack, SimulationResult, SinusoidalDisturbance, Timing, TrackingMetrics, UniformNoise,
+};
 use crate::Error;
 
 /// The geared joint of a plant with backlash ([`Scenario::with_backlash`]): the gear and the
@@ -262,6 +265,20 @@ impl Scenario {
         Ok(self)
     }
 
+    /// Controller rate and integrator substeps, **without** resampling the held reference (only
+    /// the rate is checked): for the `run_*_streaming` runs, which sample the trajectory tick by
+    /// tick, so that a high rate costs time but no memory. [`Scenario::reference`] keeps the
+    /// previous rate; a held run ([`Scenario::run`], …) samples the reference at the new rate
+    /// for itself.
+    ///
+    /// # Errors
+    /// [`Error::Trajectory`] if the trajectory cannot be sampled at that rate.
+    pub fn with_streamed_timing(mut self, timing: Timing) -> Result<Self, Error> {
+        self.trajectory.samples(timing.control_rate())?;
+        self.timing = timing;
+        Ok(self)
+    }
+
     /// Keep the time series (one row per controller tick, reserved once before the loop).
     #[must_use]
     pub fn with_series(mut self, record: bool) -> Self {
@@ -446,6 +463,45 @@ impl Scenario {
     /// [`Error::Simulation`] naming the simulated time (divergence, an invalid state, a failed
     /// controller step), never NaN metrics.
     pub fn run_with<L: JointLaw<3>>(&self, law: L) -> Result<SimulationResult, Error> {
+        self.run_with_into(law, None::<&mut ()>)
+    }
+
+    /// [`Scenario::run_with`], streamed: the reference is sampled tick by tick at the
+    /// scenario's rate ([`StreamedReference`]), each tick's row goes to `sink` as it is produced
+    /// and the metrics are accumulated on the fly, so memory does not grow with the number of
+    /// ticks ([`Scenario::with_series`] is not used). The metrics are those of
+    /// [`Scenario::run_with`] bit for bit, and the rows its series'.
+    ///
+    /// ```
+    /// use delta_pid::control::{DiscretePid, JointPids};
+    /// use delta_pid::controllers::ROBUST_PID_EQ32;
+    /// use delta_pid::simulation::{Scenario, TimeSeries};
+    /// let scenario = Scenario::robustness().with_series(true);
+    /// let pid = JointPids::uniform(DiscretePid::new(ROBUST_PID_EQ32, scenario.timing().control_period())?);
+    /// let held = scenario.run_with(pid.clone())?;
+    /// let mut rows = TimeSeries::default();
+    /// assert_eq!(scenario.run_with_streaming(pid, &mut rows)?, held.metrics);
+    /// assert_eq!(Some(rows), held.series);
+    /// # Ok::<(), delta_pid::Error>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Scenario::run_with`]; [`Error::Simulation`] with
+    /// [`SimError::SinkFailed`](robot_sim::SimError::SinkFailed) when the sink fails.
+    pub fn run_with_streaming<L: JointLaw<3>, S: SeriesSink<3, 3>>(
+        &self,
+        law: L,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics, Error> {
+        Ok(self.run_with_into(law, Some(sink))?.metrics)
+    }
+
+    /// [`Scenario::run_with`], held (`sink` `None`) or streamed into `sink`.
+    pub(crate) fn run_with_into<L: JointLaw<3>, S: SeriesSink<3, 3>>(
+        &self,
+        law: L,
+        sink: Option<&mut S>,
+    ) -> Result<SimulationResult, Error> {
         let geometry = *self.trajectory.geometry();
         // The plant hands its kinematic state at the true (θ, θ̇) of each tick to the controller's
         // model, which reuses it when it is evaluated there (no noise): same bits, one FK less.
@@ -461,7 +517,7 @@ impl Scenario {
             // The model may reuse the plant's kinematics only when both have the same geometry.
             share: self.plant_geometry.is_none_or(|g| g == geometry),
         };
-        self.simulate(plant, &mut ctc)
+        self.simulate(plant, &mut ctc, sink)
     }
 
     /// Runs the closed loop with any complete control law `law` (measurement + reference →
@@ -471,7 +527,19 @@ impl Scenario {
     /// # Errors
     /// As [`Scenario::run_with`].
     pub fn run_control<C: ControlLaw<3>>(&self, law: &mut C) -> Result<SimulationResult, Error> {
-        self.simulate(self.delta_plant()?, law)
+        self.simulate(self.delta_plant()?, law, None::<&mut ()>)
+    }
+
+    /// [`Scenario::run_control`], streamed into `sink` (see [`Scenario::run_with_streaming`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::run_with_streaming`].
+    pub fn run_control_streaming<C: ControlLaw<3>, S: SeriesSink<3, 3>>(
+        &self,
+        law: &mut C,
+        sink: &mut S,
+    ) -> Result<TrackingMetrics, Error> {
+        Ok(self.simulate(self.delta_plant()?, law, Some(sink))?.metrics)
     }
 
     /// The plant's rigid body: its geometry and masses, without the motor inertia when a gear
@@ -491,10 +559,13 @@ impl Scenario {
     /// The loop with the scenario's inputs and plant effects (each a pass-through when off:
     /// the run is then bit for bit that of the bare plant and law). With joint limits in the
     /// geometry the run stops when a joint leaves them ([`SimError::JointLimit`](robot_sim::SimError::JointLimit)).
-    fn simulate<P: Plant<3, 3>, C: ControlLaw<3>>(
+    /// `sink` `None`: the held reference (sampled here if the timing was set without it) and
+    /// the series if recording; `Some`: the reference streamed, the rows to the sink.
+    pub(crate) fn simulate<P: Plant<3, 3>, C: ControlLaw<3>, S: SeriesSink<3, 3>>(
         &self,
         plant: P,
         law: &mut C,
+        sink: Option<&mut S>,
     ) -> Result<SimulationResult, Error> {
         let noise = if self.noise_amplitude > 0.0 {
             Some(UniformNoise::new(self.noise_amplitude, self.seed)?)
@@ -507,7 +578,14 @@ impl Scenario {
             Some(joint) => Some(BacklashDrive::uniform(joint.gear, joint.motor_inertia)?),
             None => None,
         };
-        let mut simulation = Simulation::new(plant, &self.reference)
+        let rate = self.timing.control_rate();
+        let resampled = match sink {
+            None if rate.to_bits() != self.reference.rate().to_bits() => {
+                Some(sample_reference(&self.trajectory, rate)?)
+            }
+            _ => None,
+        };
+        let mut simulation = Simulation::new(plant, resampled.as_ref().unwrap_or(&self.reference))
             .with_backlash(backlash)
             .with_noise(noise)
             .with_disturbance(self.disturbance)
@@ -516,7 +594,17 @@ impl Scenario {
         if let Some(limits) = self.trajectory.geometry().joint_limits() {
             simulation = simulation.with_joint_limits(limits.min().into(), limits.max().into())?;
         }
-        Ok(simulation.run(&mut law)?)
+        match sink {
+            None => Ok(simulation.run(&mut law)?),
+            Some(sink) => {
+                let reference = StreamedReference::new(&self.trajectory, rate)?;
+                let metrics = simulation.run_streaming(&mut law, &reference, sink)?;
+                Ok(SimulationResult {
+                    metrics,
+                    series: None,
+                })
+            }
+        }
     }
 }
 
