@@ -373,11 +373,11 @@ impl Config {
             let mut offset = span.map(|s| s.start);
             // A whole table refused by its type's validation (`try_from`): the library's message
             // names the parameter; point at its key when the table has one of that name.
-            if let (Some(doc), Some(path)) = (&doc, &field) {
-                if let Some((key, at)) = key_named_in(doc.as_table(), path, source.message()) {
-                    field = Some(format!("{path}.{key}"));
-                    offset = Some(at);
-                }
+            if let (Some(doc), Some(path)) = (&doc, &field)
+                && let Some((key, at)) = key_named_in(doc.as_table(), path, source.message())
+            {
+                field = Some(format!("{path}.{key}"));
+                offset = Some(at);
             }
             ConfigError::Parse {
                 field,
@@ -398,17 +398,16 @@ impl Config {
             Some(line_of_offset(text, offset))
         };
         // Arrays of exact length: the reader drops extra elements (even of another type).
-        if let (Some(doc), Ok(toml::Value::Table(typed))) = (&doc, toml::Value::try_from(&config)) {
-            if let Some((field, offset, expected, found)) =
+        if let (Some(doc), Ok(toml::Value::Table(typed))) = (&doc, toml::Value::try_from(&config))
+            && let Some((field, offset, expected, found)) =
                 array_length_mismatch(doc.as_table(), &typed, "")
-            {
-                return Err(ConfigError::Length {
-                    field,
-                    line: Some(line_of_offset(text, offset)),
-                    expected,
-                    found,
-                });
-            }
+        {
+            return Err(ConfigError::Length {
+                field,
+                line: Some(line_of_offset(text, offset)),
+                expected,
+                found,
+            });
         }
         config.validate().map_err(|e| match e {
             ConfigError::Value { field, source, .. } => ConfigError::Value {
@@ -865,11 +864,11 @@ fn array_length_mismatch(
             }
             continue;
         }
-        if let (Some(written), Some(read)) = (item.as_array(), value.as_array()) {
-            if written.len() != read.len() {
-                let at = item.span().map_or(0, |s| s.start);
-                return Some((path, at, read.len(), written.len()));
-            }
+        if let (Some(written), Some(read)) = (item.as_array(), value.as_array())
+            && written.len() != read.len()
+        {
+            let at = item.span().map_or(0, |s| s.start);
+            return Some((path, at, read.len(), written.len()));
         }
     }
     None
@@ -892,10 +891,10 @@ pub(crate) fn field_at(
         } else {
             format!("{prefix}.{key}")
         };
-        if let Some(inner) = item.as_table_like() {
-            if let Some(found) = field_at(inner, offset, &path) {
-                return Some(found);
-            }
+        if let Some(inner) = item.as_table_like()
+            && let Some(found) = field_at(inner, offset, &path)
+        {
+            return Some(found);
         }
         let in_value = item.span().is_some_and(|s| s.contains(&offset));
         let at_key = table

@@ -21,6 +21,8 @@
 
 #![cfg(unix)]
 
+mod common;
+
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -43,17 +45,7 @@ fn scratch(name: &str) -> PathBuf {
 /// Runs `delta-pid args` under the memory limit and the time-out; `shell` is put before the
 /// `exec` (e.g. `ulimit -f 64;`), `redirect` after it (e.g. `>/dev/full`).
 fn run_with(args: &[&str], shell: &str, redirect: &str) -> Output {
-    let script = format!(
-        "ulimit -v {MEMORY_LIMIT_KB}; {shell} exec timeout {TIMEOUT_S} \"$0\" \"$@\" {redirect}"
-    );
-    Command::new("bash")
-        .arg("-c")
-        .arg(script)
-        .arg(BIN)
-        .args(args)
-        .env("MALLOC_ARENA_MAX", "2")
-        .output()
-        .expect("bash runs")
+    common::run_limited(args, MEMORY_LIMIT_KB, TIMEOUT_S, shell, redirect)
 }
 
 fn run(args: &[&str]) -> Output {
@@ -152,9 +144,12 @@ const HUGE_AND_TINY_INTEGERS: &[&str] = &[
     "0x10",
 ];
 
+// 9e6 rather than the 8e6: `simulate` streams now (no memory per tick), so
+// `--control-rate 8000000` (96 000 001 ticks, 9.6e7 RK4 steps) is accepted and runs for about
+// 13 min; 9e6 passes the RK4 cap (1e8) and is refused up front.
 const HUGE_AND_TINY_FLOATS: &[&str] = &[
     "1e309", "1e308", "-1e308", "1e-320", "-1e-320", "0", "-0", "-1", "nan", "NaN", "inf", "-inf",
-    "1e-9", "8000000", "abc", "",
+    "1e-9", "9000000", "abc", "",
 ];
 
 /// Every integer flag, with the others at values that keep an accepted run short.

@@ -182,6 +182,66 @@ fn csv_is_written_with_a_header_and_one_row_per_tick() {
     );
 }
 
+/// Issue #14, item 2: a long run streams. At 25 kHz over the 12 s of Table III (300 001 ticks)
+/// a held run needs at least 300 001 × (2 × 104 + 152) B ≈ 108 MB (the reference, twice while it
+/// is sampled, and the series); the streamed run stays under a 32 MiB virtual-memory limit
+/// (the program itself needs about 20 MiB), writes every row and its CSV is the library's series
+/// byte for byte.
+#[cfg(unix)]
+#[test]
+fn a_long_run_streams_in_bounded_memory() {
+    const LIMIT_KB: u64 = 32 * 1024;
+    let dir = std::env::temp_dir().join(format!("delta-pid-cli-stream-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("long.csv");
+    let p = path.to_str().unwrap();
+    let args = ["simulate", "--control-rate", "25000", "--csv", p, "--json"];
+    let out = common::run_limited(&args, LIMIT_KB, 300, "", "");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().count(), 1 + 300_001);
+    let last = text.lines().last().unwrap();
+    approx::assert_relative_eq!(
+        last.split(',').next().unwrap().parse::<f64>().unwrap(),
+        12.0,
+        epsilon = 1e-12
+    );
+    assert!(
+        triple(&m, "rms_joint_deg")
+            .iter()
+            .all(|x| x.is_finite() && *x > 0.0)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+
+    // At the paper's rate the streamed CSV and metrics are the library's held run byte for byte.
+    let path = std::env::temp_dir().join(format!("delta-pid-cli-paper-{}.csv", std::process::id()));
+    let p = path.to_str().unwrap();
+    let cli = run(&["simulate", "--scenario", "robustness", "--csv", p, "--json"]);
+    let cli = String::from_utf8(cli.stdout).unwrap();
+    let lib = Scenario::robustness()
+        .with_series(true)
+        .run(&Controller::RobustPid)
+        .unwrap();
+    let mut expected = Vec::new();
+    lib.series.unwrap().write_csv(&mut expected).unwrap();
+    assert!(std::fs::read(&path).unwrap() == expected, "CSV differs");
+    // (The JSON numbers are the shortest round-trip text; serde_json's default parser may read
+    // them back one ulp off, so the metrics are compared as text.)
+    for (key, lib) in [
+        ("rms_joint_deg", lib.metrics.rms_joint_deg),
+        ("max_position_mm", lib.metrics.max_position_mm),
+    ] {
+        let text = format!("\"{key}\":{}", serde_json::json!(lib));
+        assert!(cli.contains(&text), "{text} not in {cli}");
+    }
+    std::fs::remove_file(&path).unwrap();
+}
+
 #[test]
 fn bad_input_exits_2_with_one_line() {
     assert_bad_input(&["simulate", "--controller", "pid"]);

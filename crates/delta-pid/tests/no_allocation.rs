@@ -79,4 +79,30 @@ fn runs_allocate_nothing_per_step() {
         (0, 0),
         "plain ADRC"
     );
+    streamed_runs_allocate_nothing_at_all();
+}
+
+/// Part of the one test above: the counter is global, a second test would run in parallel.
+fn streamed_runs_allocate_nothing_at_all() {
+    // Streamed (issue 14): the reference is sampled tick by tick and the rows go to the sink,
+    // so not even the reference or the row buffer is allocated, at any rate.
+    let pid = JointController::Pid(Controller::RobustPid);
+    for rate in [1000.0, 10_000.0] {
+        let scenario = Scenario::robustness()
+            .with_waypoints(TABLE_III[..3].to_vec())
+            .unwrap()
+            .with_streamed_timing(Timing::new(rate, 1).unwrap())
+            .unwrap();
+        let region = Region::new(GLOBAL);
+        let metrics = scenario
+            .run_joint_controller_streaming(&pid, &mut ())
+            .unwrap();
+        let change = region.change();
+        assert_eq!(metrics.samples, (1.4 * rate) as usize + 1);
+        assert_eq!(
+            (change.allocations, change.reallocations),
+            (0, 0),
+            "{rate} Hz"
+        );
+    }
 }

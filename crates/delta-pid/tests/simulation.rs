@@ -300,3 +300,65 @@ fn bad_settings_are_rejected() {
         })
     ));
 }
+
+#[test]
+fn streamed_runs_are_the_held_runs_bit_for_bit() {
+    use delta_pid::control::AdrcReference;
+    use delta_pid::controllers::LinearAdrc;
+    use delta_pid::simulation::{GearedJoint, JointController, TimeSeries};
+    use delta_pid::trajectory::TABLE_III;
+
+    let short = |s: Scenario| s.with_waypoints(TABLE_III[..3].to_vec()).unwrap();
+    let timing = Timing::new(2000.0, 2).unwrap();
+    let cases = [
+        ("nominal", short(Scenario::nominal())),
+        (
+            "robustness at 2 kHz, 2 substeps",
+            short(Scenario::robustness()).with_timing(timing).unwrap(),
+        ),
+        (
+            "backlash",
+            short(Scenario::robustness()).with_backlash(Some(GearedJoint::ASSUMED)),
+        ),
+    ];
+    let pid = JointController::Pid(Controller::RobustPid);
+    for (name, scenario) in cases {
+        let held = scenario
+            .clone()
+            .with_series(true)
+            .run(&Controller::RobustPid)
+            .unwrap();
+        let mut rows = TimeSeries::default();
+        let streamed = scenario
+            .run_joint_controller_streaming(&pid, &mut rows)
+            .unwrap();
+        assert_eq!(streamed, held.metrics, "{name}");
+        assert_eq!(Some(rows), held.series, "{name}");
+    }
+    // The timing set without sampling: the streamed run and a held run (which samples for
+    // itself) are the run of the sampled timing.
+    let sampled = short(Scenario::robustness()).with_timing(timing).unwrap();
+    let unsampled = short(Scenario::robustness())
+        .with_streamed_timing(timing)
+        .unwrap();
+    let expected = sampled.run(&Controller::RobustPid).unwrap().metrics;
+    assert_eq!(
+        unsampled.run(&Controller::RobustPid).unwrap().metrics,
+        expected
+    );
+    assert_eq!(
+        unsampled
+            .run_joint_controller_streaming(&pid, &mut ())
+            .unwrap(),
+        expected
+    );
+    // The plain ADRC (no computed torque) streams too.
+    let adrc = LinearAdrc::new(40.0, 200.0, 1.0).unwrap();
+    let held = sampled
+        .run_plain_adrc(adrc, AdrcReference::Derivatives, None)
+        .unwrap();
+    let streamed = unsampled
+        .run_plain_adrc_streaming(adrc, AdrcReference::Derivatives, None, &mut ())
+        .unwrap();
+    assert_eq!(streamed, held.metrics);
+}

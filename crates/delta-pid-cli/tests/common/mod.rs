@@ -6,6 +6,29 @@
 
 use std::process::{Command, Output};
 
+/// Runs `delta-pid args` through `bash` under `ulimit -v limit_kb` and a time-out of
+/// `timeout_s`: `shell` goes before the `exec` (e.g. `ulimit -f 64;`), `redirect` after it (e.g.
+/// `>/dev/full`). `MALLOC_ARENA_MAX=2` keeps the per-thread malloc arenas from inflating the
+/// virtual size. Unix only.
+pub(crate) fn run_limited(
+    args: &[&str],
+    limit_kb: u64,
+    timeout_s: u32,
+    shell: &str,
+    redirect: &str,
+) -> Output {
+    let script =
+        format!("ulimit -v {limit_kb}; {shell} exec timeout {timeout_s} \"$0\" \"$@\" {redirect}");
+    Command::new("bash")
+        .arg("-c")
+        .arg(script)
+        .arg(env!("CARGO_BIN_EXE_delta-pid"))
+        .args(args)
+        .env("MALLOC_ARENA_MAX", "2")
+        .output()
+        .expect("bash runs")
+}
+
 /// Runs `delta-pid` with `args`.
 pub(crate) fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delta-pid"))
