@@ -49,7 +49,7 @@
 //! # Start and anti-windup
 //! The first step initialises the observer at the measurement, ẑ = (y\[0\], 0, 0), so a run that
 //! starts at rest away from the origin starts without an estimation transient (bumpless). The
-//! observer's input is the output **realised** after every limit ([`JointLaw::commit`]): the
+//! observer's input is the output **realised** after every limit ([`JointLaw::commit`](crate::JointLaw::commit)): the
 //! law's own [`OutputLimit`] and, inside [`ComputedTorque`](crate::ComputedTorque), the torque
 //! limit mapped back through M̂⁻¹. The ESO then sees the input the plant really got, so z₃ does
 //! not wind up — the ADRC's anti-windup needs no separate integrator clamp.
@@ -60,9 +60,9 @@ use controllers::LinearAdrc;
 use nalgebra::SVector;
 
 use crate::CtcError;
-use crate::law::{JointLaw, JointMeasurement, JointReference};
+use crate::joints::{Joints, ScalarLaw, check_finite};
+use crate::law::{JointMeasurement, JointReference};
 use crate::pid::OutputLimit;
-use crate::pid::joints::check_finite;
 
 /// Which reference terms the ADRC law uses (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -278,7 +278,7 @@ impl DiscreteAdrc {
             if !value.is_finite() {
                 return Err(CtcError::NonFiniteInput {
                     quantity,
-                    joint: 0,
+                    joint: 1,
                     value,
                 });
             }
@@ -309,9 +309,10 @@ fn current_observer_gains(omega_o: f64, t: f64) -> [f64; 3] {
     ]
 }
 
-/// `N` linear ADRCs, one per joint, as a fixed-size array (no allocation): a [`JointLaw`] for
-/// [`ComputedTorque`](crate::ComputedTorque), like [`JointPids`](crate::JointPids). Each joint's
-/// observer measures θᵢ and is fed the realised acceleration.
+/// `N` linear ADRCs, one per joint, as a fixed-size array (no allocation): a [`JointLaw`](crate::JointLaw) for
+/// [`ComputedTorque`](crate::ComputedTorque), the [`Joints`] of [`DiscreteAdrc`]s, like
+/// [`JointPids`](crate::JointPids). Each joint's observer measures θᵢ and is fed the realised
+/// acceleration.
 ///
 /// # Example
 /// ```
@@ -330,34 +331,42 @@ fn current_observer_gains(omega_o: f64, t: f64) -> [f64; 3] {
 /// assert!(u[0] > 0.0 && u[1] == 0.0 && u[2] < 0.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointAdrcs<const N: usize> {
-    laws: [DiscreteAdrc; N],
+pub type JointAdrcs<const N: usize> = Joints<DiscreteAdrc, N>;
+
+impl ScalarLaw for DiscreteAdrc {
+    type Proposal = AdrcProposal;
+
+    #[inline]
+    fn propose_joint(&self, y: f64, r: f64, rd: f64, rdd: f64) -> AdrcProposal {
+        self.propose(y, r, rd, rdd)
+    }
+
+    #[inline]
+    fn proposal_output(proposal: &AdrcProposal) -> f64 {
+        proposal.output
+    }
+
+    #[inline]
+    fn limit_output(&self, output: f64) -> f64 {
+        self.limit(output)
+    }
+
+    #[inline]
+    fn commit_output(&mut self, proposal: &AdrcProposal, realised: f64) {
+        self.commit(proposal, realised);
+    }
+
+    fn reset_state(&mut self) {
+        DiscreteAdrc::reset(self);
+    }
 }
 
-impl<const N: usize> JointAdrcs<N> {
-    /// One law per joint, as given.
-    #[must_use]
-    pub fn new(laws: [DiscreteAdrc; N]) -> Self {
-        Self { laws }
-    }
-
-    /// The same law (copied, with its state) on every joint.
-    #[must_use]
-    pub fn uniform(law: DiscreteAdrc) -> Self {
-        Self { laws: [law; N] }
-    }
-
-    /// The laws.
-    #[must_use]
-    pub fn laws(&self) -> &[DiscreteAdrc; N] {
-        &self.laws
-    }
-
+impl<const N: usize> Joints<DiscreteAdrc, N> {
     /// One step of every joint's law.
     ///
     /// # Errors
-    /// [`CtcError::NonFiniteInput`] naming the first non-finite input; then no state changes.
+    /// [`CtcError::NonFiniteInput`] naming the first non-finite input (joints numbered from 1);
+    /// then no state changes.
     pub fn update(
         &mut self,
         measured: &JointMeasurement<N>,
@@ -367,47 +376,14 @@ impl<const N: usize> JointAdrcs<N> {
         check_finite("reference position", &reference.position)?;
         check_finite("reference velocity", &reference.velocity)?;
         check_finite("reference acceleration", &reference.acceleration)?;
-        let proposals = self.propose(measured, reference);
-        let u = self.limit(&proposals);
-        self.commit(proposals, &u);
-        Ok(u)
-    }
-}
-
-impl<const N: usize> JointLaw<N> for JointAdrcs<N> {
-    /// Each joint's pending step.
-    type Proposal = [AdrcProposal; N];
-
-    fn propose(
-        &self,
-        measured: &JointMeasurement<N>,
-        reference: &JointReference<N>,
-    ) -> [AdrcProposal; N] {
-        core::array::from_fn(|i| {
-            self.laws[i].propose(
+        Ok(self.step_each(|law, i| {
+            law.propose(
                 measured.position[i],
                 reference.position[i],
                 reference.velocity[i],
                 reference.acceleration[i],
             )
-        })
-    }
-
-    fn limit(&self, proposals: &[AdrcProposal; N]) -> SVector<f64, N> {
-        SVector::from_fn(|i, _| self.laws[i].limit(proposals[i].output))
-    }
-
-    /// Commits each proposal; each observer is fed the output realised at its joint.
-    fn commit(&mut self, proposals: [AdrcProposal; N], realised: &SVector<f64, N>) {
-        for (i, law) in self.laws.iter_mut().enumerate() {
-            law.commit(&proposals[i], realised[i]);
-        }
-    }
-
-    fn reset(&mut self) {
-        for law in &mut self.laws {
-            law.reset();
-        }
+        }))
     }
 }
 

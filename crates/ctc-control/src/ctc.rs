@@ -31,8 +31,8 @@ use delta_dynamics::DynamicsModel;
 use nalgebra::{Cholesky, SVector};
 
 use crate::CtcError;
+use crate::joints::check_finite;
 use crate::law::{JointLaw, JointMeasurement, JointReference};
-use crate::pid::joints::check_finite;
 
 /// Whether the reference acceleration `θ̈d` is fed forward in `u` (PAPER-NOTES point 10).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -183,10 +183,10 @@ impl<M: DynamicsModel<N>, L: JointLaw<N>, const N: usize> ComputedTorque<M, L, N
         };
         let bias = terms.coriolis * measured.velocity + terms.gravity;
         let torque = terms.mass * u + bias;
-        if let Some(joint) = torque.iter().position(|t| !t.is_finite()) {
+        if let Some(i) = torque.iter().position(|t| !t.is_finite()) {
             return Err(CtcError::NonFiniteTorque {
-                joint,
-                value: torque[joint],
+                joint: i + 1,
+                value: torque[i],
             });
         }
 

@@ -3,7 +3,8 @@
 /// Everything that can go wrong in this crate.
 ///
 /// Every variant carries the offending value and names what it belongs to, so a message can be
-/// traced back to its input without a debugger.
+/// traced back to its input without a debugger. Joints are numbered **from 1**, as in the
+/// paper's tables and in the errors of `delta-kinematics` and `robot-sim`.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum CtcError {
@@ -37,7 +38,7 @@ pub enum CtcError {
     NonFiniteInput {
         /// Which input, e.g. `"error"`, `"measured position"`, `"reference acceleration"`.
         quantity: &'static str,
-        /// The joint index (0-based; 0 for a single-loop controller).
+        /// The joint, numbered from 1 as in the paper's tables (1 for a single-loop controller).
         joint: usize,
         /// The value given.
         value: f64,
@@ -49,7 +50,7 @@ pub enum CtcError {
     /// The computed torque is NaN or infinite (the model's terms are not finite there).
     #[error("non-finite computed torque at joint {joint}: {value}")]
     NonFiniteTorque {
-        /// The joint index (0-based).
+        /// The joint, numbered from 1 as in the paper's tables.
         joint: usize,
         /// The computed value.
         value: f64,

@@ -5,6 +5,7 @@ pub mod adrc;
 #[cfg(feature = "ctc")]
 pub mod ctc;
 pub mod error;
+pub mod joints;
 pub mod law;
 pub mod pid;
 
@@ -18,6 +19,7 @@ pub use ctc::{ComputedTorque, FeedForward, TorqueLimit};
 #[cfg(feature = "ctc")]
 pub use delta_dynamics;
 pub use error::CtcError;
+pub use joints::{Joints, ScalarLaw};
 pub use law::{JointLaw, JointMeasurement, JointReference};
 pub use nalgebra;
 pub use pid::{

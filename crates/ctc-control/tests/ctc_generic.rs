@@ -330,12 +330,18 @@ fn bad_inputs_are_named_errors_and_leave_state() {
 
     let mut m = good_m;
     m.velocity[1] = f64::NAN;
+    // Joints are numbered from 1, as in the paper's tables: the second joint is joint 2.
     match ctc.update(&m, &good_r) {
-        Err(CtcError::NonFiniteInput {
-            quantity: "measured velocity",
-            joint: 1,
-            ..
-        }) => {}
+        Err(
+            e @ CtcError::NonFiniteInput {
+                quantity: "measured velocity",
+                joint: 2,
+                ..
+            },
+        ) => assert_eq!(
+            e.to_string(),
+            "non-finite input `measured velocity` at joint 2: NaN"
+        ),
         other => panic!("{other:?}"),
     }
     type Spoil = fn(&mut JointReference<2>);
@@ -361,7 +367,7 @@ fn bad_inputs_are_named_errors_and_leave_state() {
         ctc.update(&m, &good_r),
         Err(CtcError::NonFiniteInput {
             quantity: "measured position",
-            joint: 0,
+            joint: 1,
             ..
         })
     ));
@@ -403,7 +409,7 @@ fn bad_inputs_are_named_errors_and_leave_state() {
     let mut ctc = ComputedTorque::new(huge, pids::<2>(controllers::angel_viola_2018()));
     assert!(matches!(
         ctc.update(&good_m, &good_r),
-        Err(CtcError::NonFiniteTorque { joint: 0, .. })
+        Err(CtcError::NonFiniteTorque { joint: 1, .. })
     ));
 
     for bad in [0.0, -1.0, f64::NAN] {

@@ -335,7 +335,7 @@ fn joint_fractional_pids_follow_the_joint_law_protocol() {
     let mut g = fresh.clone();
     assert!(matches!(
         g.update(&Vector3::new(0.0, f64::NAN, 0.0)),
-        Err(CtcError::NonFiniteInput { joint: 1, .. })
+        Err(CtcError::NonFiniteInput { joint: 2, .. })
     ));
     assert_eq!(g, fresh);
 }

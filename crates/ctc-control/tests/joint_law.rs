@@ -190,7 +190,7 @@ fn a_failed_step_leaves_the_law_unchanged() {
     );
     assert!(matches!(
         wild.update(&measured([0.0, 0.0]), &reference([0.9, 0.0], [0.0, 0.0])),
-        Err(CtcError::NonFiniteTorque { joint: 0, .. })
+        Err(CtcError::NonFiniteTorque { joint: 1, .. })
     ));
     assert_eq!(wild.law().commits, 0);
     assert_eq!(ctc.law(), &before);

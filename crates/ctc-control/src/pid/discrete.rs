@@ -349,7 +349,7 @@ impl DiscretePid {
         if !error.is_finite() {
             return Err(CtcError::NonFiniteInput {
                 quantity: "error",
-                joint: 0,
+                joint: 1,
                 value: error,
             });
         }

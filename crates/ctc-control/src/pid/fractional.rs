@@ -54,9 +54,8 @@ use controllers::{FractionalPid, OUSTALOUP_MAX_SECTIONS, Oustaloup, OustaloupBan
 use nalgebra::{Complex, SVector};
 
 use super::discrete::{AntiWindup, OutputLimit};
-use super::joints::check_finite;
 use crate::CtcError;
-use crate::law::{JointLaw, JointMeasurement, JointReference};
+use crate::joints::{Joints, ScalarLaw};
 
 /// A state of a cascade: the previous input and each section's previous output.
 type CascadeState = [f64; OUSTALOUP_MAX_SECTIONS + 1];
@@ -314,7 +313,7 @@ impl DiscreteFractionalPid {
         if !error.is_finite() {
             return Err(CtcError::NonFiniteInput {
                 quantity: "error",
-                joint: 0,
+                joint: 1,
                 value: error,
             });
         }
@@ -407,7 +406,7 @@ impl DiscreteFractionalPid {
     }
 
     /// The unsaturated output for `error` and the states it would commit; `self` is unchanged
-    /// (the propose step of the [`JointLaw`] protocol, for one loop). `error`
+    /// (the propose step of the [`JointLaw`](crate::JointLaw) protocol, for one loop). `error`
     /// must be finite ([`DiscreteFractionalPid::update`] checks it).
     #[must_use]
     pub fn propose(&self, error: f64) -> FractionalProposal {
@@ -451,7 +450,8 @@ impl DiscreteFractionalPid {
 }
 
 /// `N` fractional-order PIDs, one per joint, as a fixed-size array (no allocation): a
-/// [`JointLaw`] for [`ComputedTorque`](crate::ComputedTorque), like [`JointPids`](super::JointPids).
+/// [`JointLaw`](crate::JointLaw) for [`ComputedTorque`](crate::ComputedTorque), the [`Joints`] of
+/// [`DiscreteFractionalPid`]s, like [`JointPids`](super::JointPids).
 ///
 /// # Example
 /// ```
@@ -464,75 +464,44 @@ impl DiscreteFractionalPid {
 /// assert!(u[0] > 0.0 && u[1] == 0.0 && u[2] < 0.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct JointFractionalPids<const N: usize> {
-    laws: [DiscreteFractionalPid; N],
+pub type JointFractionalPids<const N: usize> = Joints<DiscreteFractionalPid, N>;
+
+impl ScalarLaw for DiscreteFractionalPid {
+    type Proposal = FractionalProposal;
+
+    /// The law's proposal for the error `r − y`.
+    #[inline]
+    fn propose_joint(&self, y: f64, r: f64, _: f64, _: f64) -> FractionalProposal {
+        self.propose(r - y)
+    }
+
+    #[inline]
+    fn proposal_output(proposal: &FractionalProposal) -> f64 {
+        proposal.output
+    }
+
+    #[inline]
+    fn limit_output(&self, output: f64) -> f64 {
+        self.limit(output)
+    }
+
+    #[inline]
+    fn commit_output(&mut self, proposal: &FractionalProposal, realised: f64) {
+        self.commit(proposal, realised);
+    }
+
+    fn reset_state(&mut self) {
+        DiscreteFractionalPid::reset(self);
+    }
 }
 
-impl<const N: usize> JointFractionalPids<N> {
-    /// One law per joint, as given.
-    #[must_use]
-    pub fn new(laws: [DiscreteFractionalPid; N]) -> Self {
-        Self { laws }
-    }
-
-    /// The same law (copied, with its state) on every joint.
-    #[must_use]
-    pub fn uniform(law: DiscreteFractionalPid) -> Self {
-        Self { laws: [law; N] }
-    }
-
-    /// The laws.
-    #[must_use]
-    pub fn laws(&self) -> &[DiscreteFractionalPid; N] {
-        &self.laws
-    }
-
+impl<const N: usize> Joints<DiscreteFractionalPid, N> {
     /// One step of every joint's law for the joint errors `error`.
     ///
     /// # Errors
-    /// [`CtcError::NonFiniteInput`] naming the first non-finite joint error; then no state changes.
+    /// [`CtcError::NonFiniteInput`] naming the first non-finite joint error (numbered from 1);
+    /// then no state changes.
     pub fn update(&mut self, error: &SVector<f64, N>) -> Result<SVector<f64, N>, CtcError> {
-        check_finite("error", error)?;
-        Ok(SVector::from_fn(|i, _| {
-            let law = &mut self.laws[i];
-            let proposal = law.propose(error[i]);
-            let applied = law.limit(proposal.output);
-            law.commit(&proposal, applied);
-            applied
-        }))
-    }
-}
-
-impl<const N: usize> JointLaw<N> for JointFractionalPids<N> {
-    /// Each joint's pending step.
-    type Proposal = [FractionalProposal; N];
-
-    /// Each joint's proposal for its error `e = θd − θ`.
-    fn propose(
-        &self,
-        measured: &JointMeasurement<N>,
-        reference: &JointReference<N>,
-    ) -> [FractionalProposal; N] {
-        let error = reference.position - measured.position;
-        core::array::from_fn(|i| self.laws[i].propose(error[i]))
-    }
-
-    /// Each joint's own output limit applied to its proposal.
-    fn limit(&self, proposals: &[FractionalProposal; N]) -> SVector<f64, N> {
-        SVector::from_fn(|i, _| self.laws[i].limit(proposals[i].output))
-    }
-
-    /// Commits each proposal with the output actually realised at that joint.
-    fn commit(&mut self, proposals: [FractionalProposal; N], realised: &SVector<f64, N>) {
-        for (i, law) in self.laws.iter_mut().enumerate() {
-            law.commit(&proposals[i], realised[i]);
-        }
-    }
-
-    fn reset(&mut self) {
-        for law in &mut self.laws {
-            law.reset();
-        }
+        self.update_errors(error)
     }
 }

@@ -220,10 +220,10 @@ impl ControlLaw<3> for PlainAdrc {
     ) -> Result<SVector<f64, 3>, CtcError> {
         let proposals: [AdrcProposal; 3] = self.laws.propose(measured, reference);
         let tau = self.laws.limit(&proposals);
-        if let Some(joint) = tau.iter().position(|t| !t.is_finite()) {
+        if let Some(i) = tau.iter().position(|t| !t.is_finite()) {
             return Err(CtcError::NonFiniteTorque {
-                joint,
-                value: tau[joint],
+                joint: i + 1,
+                value: tau[i],
             });
         }
         let tau = match &self.torque_limit {
