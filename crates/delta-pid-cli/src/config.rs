@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use delta_pid::control::FeedForward;
-use delta_pid::dynamics::{DeltaDynamics, DeltaParameters};
+use delta_pid::dynamics::{DeltaDynamics, DeltaParameters, DynamicsModel};
 use delta_pid::freqspec::LoopSpec;
 use delta_pid::kinematics::DeltaGeometry;
 use delta_pid::nalgebra::Vector3;
@@ -104,6 +104,21 @@ pub(crate) enum ConfigError {
         expected: usize,
         /// Elements written.
         found: usize,
+    },
+    /// The paper's robust PID fails in one of the file's scenarios ([`Config::trial_runs`]):
+    /// the robot, simulation or robustness settings make the tracking run fail.
+    #[error(
+        "configuration {fields}: the paper's robust PID (eq. 32) fails in the {scenario} \
+         scenario with these settings: {source}"
+    )]
+    Run {
+        /// The sections that differ from the paper's (`robot.masses`, `simulation`, …).
+        fields: String,
+        /// The scenario, `nominal` or `robustness`.
+        scenario: &'static str,
+        /// What the run reported.
+        #[source]
+        source: delta_pid::Error,
     },
 }
 
@@ -537,12 +552,71 @@ impl Config {
             return Err(rule("robustness.disturbance_end_s", "must be finite"));
         }
         positive("robustness.plant_mass_scale", r.plant_mass_scale)?;
-        self.scenario(ScenarioKind::Robustness)?;
+        let robustness = self.scenario(ScenarioKind::Robustness)?;
+        // The controller model's and the plant's dynamics at the start of the trajectory, with
+        // the function every run calls first (forward dynamics at rest): a mass matrix that is
+        // not positive definite (e.g. zero masses and motor inertia) is the file's error.
+        let start = robustness.reference().points()[0].theta;
+        let rest = Vector3::zeros();
+        for (field, masses) in [
+            ("robot.masses", &self.robot.masses),
+            ("robustness.plant_mass_scale", robustness.plant_parameters()),
+        ] {
+            DeltaDynamics::new(self.robot.geometry, *masses)
+                .forward_dynamics(&start, &rest, &rest)
+                .map_err(value(field))?;
+        }
         // The work of `tune` and of `reproduce` with this file.
         self.tune_estimate(tuning.optimizer(), None, None)?
             .check()?;
         self.reproduce_estimate(None)?.check()?;
         Ok(())
+    }
+
+    /// The runs a reproduction makes first, tried before any other work: the paper's robust PID
+    /// (eq. 32) on this file's nominal and robustness scenarios (Tables IV and VI). A run that
+    /// fails (diverges under the file's disturbance, leaves the workspace, reaches a singular
+    /// pose) fails because of the file: `config --check` and `reproduce` both call this, so the
+    /// check refuses what the reproduction would.
+    ///
+    /// With the paper's robot, simulation and robustness sections these are the paper's runs
+    /// (Tables IV and VI, tested in `delta-pid`), which are not repeated.
+    ///
+    /// # Errors
+    /// [`ConfigError::Run`] naming the scenario and what the run reported.
+    pub(crate) fn trial_runs(&self) -> Result<(), ConfigError> {
+        if self.is_paper_robot() {
+            return Ok(());
+        }
+        for kind in [ScenarioKind::Nominal, ScenarioKind::Robustness] {
+            self.scenario(kind)?
+                .run(&delta_pid::simulation::Controller::RobustPid)
+                .map_err(|source| ConfigError::Run {
+                    fields: self.changed_sections(),
+                    scenario: kind.name(),
+                    source,
+                })?;
+        }
+        Ok(())
+    }
+
+    /// The sections of the tracking runs that differ from the paper's (for a message).
+    fn changed_sections(&self) -> String {
+        let paper = Self::default();
+        let mut names = Vec::new();
+        if self.robot.geometry != paper.robot.geometry {
+            names.push("robot.geometry");
+        }
+        if self.robot.masses != paper.robot.masses {
+            names.push("robot.masses");
+        }
+        if self.simulation != paper.simulation {
+            names.push("simulation");
+        }
+        if self.robustness != paper.robustness {
+            names.push("robustness");
+        }
+        names.join(", ")
     }
 
     /// The section of the file that holds the settings of `algorithm`'s kind.

@@ -158,3 +158,86 @@ fn simulate_takes_the_file_and_the_flags_override_it() {
     ]);
     assert_ne!(noisy, paper, "--noise-deg overrides the file");
 }
+
+/// Issue #14, item 4: `config --check` runs what `reproduce` runs first, so a file that
+/// `reproduce` refuses is refused by the check, with the same field named, one family each:
+/// masses, geometry, integration step, disturbance window, array lengths, seeds, and tracking
+/// runs that fail (a disturbance or gravity the paper's PID cannot hold).
+#[test]
+fn config_check_refuses_what_reproduce_refuses() {
+    let families = [
+        (
+            "zero-masses",
+            "[robot.masses]\nupper_arm_mass = 0.0\nelbow_mass = 0.0\nlower_arm_mass = 0.0\n\
+             platform_mass = 0.0\nload_mass = 0.0\nmotor_inertia = 0.0\n",
+            "robot.masses",
+        ),
+        (
+            "unreachable",
+            "[robot.geometry]\nlower_arm = 0.4\n",
+            "robot.geometry",
+        ),
+        (
+            "tiny-step",
+            "[simulation]\nintegration_step_s = 1e-12\n",
+            "simulation.integration_step_s",
+        ),
+        (
+            "endless-disturbance",
+            "[robustness]\ndisturbance_end_s = inf\n",
+            "robustness.disturbance_end_s",
+        ),
+        (
+            "junk-array",
+            "[robustness]\ndisturbance_frequencies_rad_s = [10.0, 15.0, 20.0, \"zz\", {a=1}]\n",
+            "robustness.disturbance_frequencies_rad_s",
+        ),
+        (
+            "long-bounds",
+            "[bounds]\nkp = [1.0, 5000.0, 7.0]\n",
+            "bounds.kp",
+        ),
+        (
+            "many-seeds",
+            "[optimizer]\nseeds = 1000000000\n",
+            "optimizer.seeds",
+        ),
+        (
+            "strong-disturbance",
+            "[robustness]\ndisturbance_amplitude_nm = 1e6\n",
+            "robustness",
+        ),
+        (
+            "heavy-gravity",
+            "[robot.masses]\ngravity = 1e6\n",
+            "robot.masses",
+        ),
+    ];
+    let out = std::env::temp_dir().join(format!("delta-pid-cli-never-{}", std::process::id()));
+    let out = out.to_str().unwrap();
+    for (name, text, field) in families {
+        let file = TempConfig::new(name, text);
+        let check = assert_bad_input(&["config", "--check", file.path()]);
+        assert!(
+            check.contains(field),
+            "{name}: check names not {field}: {check}"
+        );
+        let reproduce = assert_bad_input(&[
+            "reproduce",
+            "--config",
+            file.path(),
+            "--seeds",
+            "1",
+            "--mc-runs",
+            "0",
+            "--out",
+            out,
+            "--quiet",
+        ]);
+        assert_eq!(reproduce, check, "{name}: reproduce and the check differ");
+        assert!(
+            !std::path::Path::new(out).exists(),
+            "{name}: no output folder"
+        );
+    }
+}

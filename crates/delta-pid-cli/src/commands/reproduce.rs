@@ -67,6 +67,8 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         0,
         crate::limits::MAX_MC_RUNS,
     )?;
+    // The tracking runs that would fail late, tried first (as `config --check` does).
+    config.trial_runs()?;
     let plan = config.plan(args.seeds)?;
     // Refuse a bad or unwritable output before any work; written whole or not at all.
     let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
@@ -174,7 +176,7 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
 /// `delta-pid config`.
 pub(crate) fn config(args: &ConfigArgs) -> Output {
     if let Some(path) = &args.check {
-        Config::from_file(path)?;
+        Config::from_file(path)?.trial_runs()?;
         return Ok(format!("{}: valid\n", path.display()));
     }
     if args.print_default {
