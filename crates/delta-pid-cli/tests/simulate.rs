@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{assert_bad_input, json, run};
+use common::{assert_bad_input, custom_simulate, json, run};
 
 use delta_pid::controllers::{ROBUST_PID_EQ32, angel_viola_2018};
 use delta_pid::simulation::{CSV_HEADER, Controller, Scenario};
@@ -65,18 +65,7 @@ fn custom_gains_in_both_forms_equal_the_named_controllers() {
     // Standard form with Tf from eq. 23 is the robust PID of eq. 32.
     let s = ROBUST_PID_EQ32;
     let (kp, ti, td) = (s.kp().to_string(), s.ti().to_string(), s.td().to_string());
-    let custom = json(&[
-        "simulate",
-        "--controller",
-        "custom",
-        "--kp",
-        &kp,
-        "--ti",
-        &ti,
-        "--td",
-        &td,
-        "--json",
-    ]);
+    let custom = json(&custom_simulate(&kp, &ti, &td, &["--json"]));
     assert_eq!(json(&["simulate", "--json"]), custom);
 }
 
@@ -277,32 +266,13 @@ fn bad_input_exits_2_with_one_line() {
         "--parallel-gains",
         "-1,2,3,4",
     ]);
-    assert_bad_input(&[
-        "simulate",
-        "--controller",
-        "custom",
-        "--kp",
+    assert_bad_input(&custom_simulate("1", "1", "1", &["--tf", "0"]));
+    assert_bad_input(&custom_simulate(
         "1",
-        "--ti",
         "1",
-        "--td",
         "1",
-        "--tf",
-        "0",
-    ]);
-    assert_bad_input(&[
-        "simulate",
-        "--controller",
-        "custom",
-        "--kp",
-        "1",
-        "--ti",
-        "1",
-        "--td",
-        "1",
-        "--parallel-gains",
-        "1,2,3,4",
-    ]);
+        &["--parallel-gains", "1,2,3,4"],
+    ));
     assert_bad_input(&["simulate", "--kp", "1000"]);
     assert_bad_input(&["simulate", "--plant-load-mass", "-0.1"]);
     assert_bad_input(&["simulate", "--seed", "-3"]);

@@ -29,6 +29,28 @@ pub(crate) fn run_limited(
         .expect("bash runs")
 }
 
+/// The arguments `simulate --controller custom --kp KP --ti TI --td TD`, then `rest`.
+pub(crate) fn custom_simulate<'a>(
+    kp: &'a str,
+    ti: &'a str,
+    td: &'a str,
+    rest: &[&'a str],
+) -> Vec<&'a str> {
+    let mut args = vec![
+        "simulate",
+        "--controller",
+        "custom",
+        "--kp",
+        kp,
+        "--ti",
+        ti,
+        "--td",
+        td,
+    ];
+    args.extend_from_slice(rest);
+    args
+}
+
 /// Runs `delta-pid` with `args`.
 pub(crate) fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_delta-pid"))
