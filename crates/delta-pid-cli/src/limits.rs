@@ -82,7 +82,9 @@ pub(crate) const MAX_CONFIG_BYTES: u64 = 1024 * 1024;
 
 /// Reference point per tick (time, θd, θ̇d, θ̈d, Xd: 13 f64). Sampling it peaks at twice that (the
 /// points are collected, then moved into their shared slice): measured 415 MB peak RSS for
-/// `simulate --control-rate 166666` (2 000 001 ticks).
+/// `simulate --control-rate 166666` (2 000 001 ticks) when it held its reference; streamed, the
+/// same run peaks at 10.1 MB (`/usr/bin/time -v delta-pid simulate --control-rate 166666
+/// --json`, debug profile).
 pub(crate) const REFERENCE_BYTES_PER_TICK: f64 = 104.0;
 /// Time-series row per tick (time and six 3-vectors: 19 f64).
 pub(crate) const SERIES_BYTES_PER_TICK: f64 = 152.0;
