@@ -108,12 +108,16 @@ pub(crate) enum ConfigError {
     /// The paper's robust PID fails in one of the file's scenarios ([`Config::trial_runs`]):
     /// the robot, simulation or robustness settings make the tracking run fail.
     #[error(
-        "configuration {fields}: the paper's robust PID (eq. 32) fails in the {scenario} \
-         scenario with these settings: {source}"
+        "configuration{}: the paper's robust PID (eq. 32) fails in the {scenario} scenario with \
+         these settings: {source}",
+        location(Some(fields), *line)
     )]
     Run {
-        /// The sections that differ from the paper's (`robot.masses`, `simulation`, …).
+        /// The fields written in `[robot]`, `[simulation]` and `[robustness]` (or, without the
+        /// file's text, the sections that differ from the paper's).
         fields: String,
+        /// 1-based line of the first of them.
+        line: Option<usize>,
         /// The scenario, `nominal` or `robustness`.
         scenario: &'static str,
         /// What the run reported.
@@ -456,6 +460,49 @@ impl Config {
         Self::from_toml_str(&text)
     }
 
+    /// [`Config::load`], then [`Config::trial_runs`]; a failed run names the fields the file
+    /// writes in `[robot]`, `[simulation]` and `[robustness]`, with the line of the first.
+    /// `config --check` and `reproduce` load their file with it.
+    pub(crate) fn load_with_trial_runs(path: Option<&Path>) -> Result<Self, ConfigError> {
+        let Some(path) = path else {
+            return Ok(Self::default());
+        };
+        let text = read_capped(path).map_err(|source| ConfigError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let config = Self::from_toml_str(&text)?;
+        config.trial_runs().map_err(|e| match e {
+            ConfigError::Run {
+                fields,
+                line,
+                scenario,
+                source,
+            } => {
+                let written = written_fields(&text, &["robot", "simulation", "robustness"]);
+                ConfigError::Run {
+                    fields: if written.is_empty() {
+                        fields
+                    } else {
+                        written
+                            .iter()
+                            .map(|(f, _)| f.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                    line: written
+                        .first()
+                        .map(|(_, at)| line_of_offset(&text, *at))
+                        .or(line),
+                    scenario,
+                    source,
+                }
+            }
+            other => other,
+        })?;
+        Ok(config)
+    }
+
     /// `--config FILE`, or the paper's defaults without one.
     pub(crate) fn load(path: Option<&Path>) -> Result<Self, ConfigError> {
         path.map_or_else(|| Ok(Self::default()), Self::from_file)
@@ -593,6 +640,7 @@ impl Config {
                 .run(&delta_pid::simulation::Controller::RobustPid)
                 .map_err(|source| ConfigError::Run {
                     fields: self.changed_sections(),
+                    line: None,
                     scenario: kind.name(),
                     source,
                 })?;
@@ -946,6 +994,30 @@ fn array_length_mismatch(
         }
     }
     None
+}
+
+/// The leaf fields written under `sections` of the document `text` (dotted paths, in the
+/// order written) with their byte offsets.
+fn written_fields(text: &str, sections: &[&str]) -> Vec<(String, usize)> {
+    fn leaves(table: &dyn toml_edit::TableLike, prefix: &str, out: &mut Vec<(String, usize)>) {
+        for (key, item) in table.iter() {
+            let path = format!("{prefix}.{key}");
+            match item.as_table_like() {
+                Some(inner) => leaves(inner, &path, out),
+                None => out.push((path, item.span().map_or(0, |s| s.start))),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(doc) = toml_edit::ImDocument::parse(text) {
+        for section in sections {
+            if let Some(table) = doc.as_table().get(section).and_then(|i| i.as_table_like()) {
+                leaves(table, section, &mut out);
+            }
+        }
+    }
+    out.sort_by_key(|(_, at)| *at);
+    out
 }
 
 /// 1-based line of a byte offset.

@@ -53,7 +53,8 @@ pub(crate) struct ConfigArgs {
 
 /// `delta-pid reproduce`.
 pub(crate) fn run(args: &ReproduceArgs) -> Output {
-    let config = Config::load(args.config.as_deref())?;
+    // The file, and the tracking runs that would fail late tried first (as `config --check`).
+    let config = Config::load_with_trial_runs(args.config.as_deref())?;
     // Limits (crate::limits), before anything grows with the numbers.
     config.reproduce_estimate(args.seeds)?.check()?;
     let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
@@ -67,8 +68,6 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
         0,
         crate::limits::MAX_MC_RUNS,
     )?;
-    // The tracking runs that would fail late, tried first (as `config --check` does).
-    config.trial_runs()?;
     let plan = config.plan(args.seeds)?;
     // Refuse a bad or unwritable output before any work; written whole or not at all.
     let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
@@ -176,7 +175,7 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
 /// `delta-pid config`.
 pub(crate) fn config(args: &ConfigArgs) -> Output {
     if let Some(path) = &args.check {
-        Config::from_file(path)?.trial_runs()?;
+        Config::load_with_trial_runs(Some(path))?;
         return Ok(format!("{}: valid\n", path.display()));
     }
     if args.print_default {
