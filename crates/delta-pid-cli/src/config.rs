@@ -122,7 +122,7 @@ pub(crate) enum ConfigError {
         scenario: &'static str,
         /// What the run reported.
         #[source]
-        source: delta_pid::Error,
+        source: Box<delta_pid::Error>,
     },
 }
 
@@ -642,7 +642,7 @@ impl Config {
                     fields: self.changed_sections(),
                     line: None,
                     scenario: kind.name(),
-                    source,
+                    source: Box::new(source),
                 })?;
         }
         Ok(())
