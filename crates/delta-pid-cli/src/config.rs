@@ -10,7 +10,7 @@
 use std::path::{Path, PathBuf};
 
 use delta_pid::control::FeedForward;
-use delta_pid::dynamics::{DeltaDynamics, DeltaParameters, DynamicsModel};
+use delta_pid::dynamics::{DeltaDynamics, DeltaParameters};
 use delta_pid::freqspec::LoopSpec;
 use delta_pid::kinematics::DeltaGeometry;
 use delta_pid::nalgebra::Vector3;
@@ -599,20 +599,7 @@ impl Config {
             return Err(rule("robustness.disturbance_end_s", "must be finite"));
         }
         positive("robustness.plant_mass_scale", r.plant_mass_scale)?;
-        let robustness = self.scenario(ScenarioKind::Robustness)?;
-        // The controller model's and the plant's dynamics at the start of the trajectory, with
-        // the function every run calls first (forward dynamics at rest): a mass matrix that is
-        // not positive definite (e.g. zero masses and motor inertia) is the file's error.
-        let start = robustness.reference().points()[0].theta;
-        let rest = Vector3::zeros();
-        for (field, masses) in [
-            ("robot.masses", &self.robot.masses),
-            ("robustness.plant_mass_scale", robustness.plant_parameters()),
-        ] {
-            DeltaDynamics::new(self.robot.geometry, *masses)
-                .forward_dynamics(&start, &rest, &rest)
-                .map_err(value(field))?;
-        }
+        self.scenario(ScenarioKind::Robustness)?;
         // The work of `tune` and of `reproduce` with this file.
         self.tune_estimate(tuning.optimizer(), None, None)?
             .check()?;
@@ -622,8 +609,9 @@ impl Config {
 
     /// The runs a reproduction makes first, tried before any other work: the paper's robust PID
     /// (eq. 32) on this file's nominal and robustness scenarios (Tables IV and VI). A run that
-    /// fails (diverges under the file's disturbance, leaves the workspace, reaches a singular
-    /// pose) fails because of the file: `config --check` and `reproduce` both call this, so the
+    /// fails (a mass matrix that is not positive definite at the start, e.g. zero masses;
+    /// divergence under the file's disturbance or gravity; a singular pose) fails because of the
+    /// file: `config --check` and `reproduce` both call this, so the
     /// check refuses what the reproduction would.
     ///
     /// With the paper's robot, simulation and robustness sections these are the paper's runs
