@@ -105,6 +105,25 @@ pub(crate) enum ConfigError {
         /// Elements written.
         found: usize,
     },
+    /// The paper's robust PID fails in one of the file's scenarios ([`Config::trial_runs`]):
+    /// the robot, simulation or robustness settings make the tracking run fail.
+    #[error(
+        "configuration{}: the paper's robust PID (eq. 32) fails in the {scenario} scenario with \
+         these settings: {source}",
+        location(Some(fields), *line)
+    )]
+    Run {
+        /// The fields written in `[robot]`, `[simulation]` and `[robustness]` (or, without the
+        /// file's text, the sections that differ from the paper's).
+        fields: String,
+        /// 1-based line of the first of them.
+        line: Option<usize>,
+        /// The scenario, `nominal` or `robustness`.
+        scenario: &'static str,
+        /// What the run reported.
+        #[source]
+        source: Box<delta_pid::Error>,
+    },
 }
 
 impl From<LimitError> for ConfigError {
@@ -373,11 +392,11 @@ impl Config {
             let mut offset = span.map(|s| s.start);
             // A whole table refused by its type's validation (`try_from`): the library's message
             // names the parameter; point at its key when the table has one of that name.
-            if let (Some(doc), Some(path)) = (&doc, &field) {
-                if let Some((key, at)) = key_named_in(doc.as_table(), path, source.message()) {
-                    field = Some(format!("{path}.{key}"));
-                    offset = Some(at);
-                }
+            if let (Some(doc), Some(path)) = (&doc, &field)
+                && let Some((key, at)) = key_named_in(doc.as_table(), path, source.message())
+            {
+                field = Some(format!("{path}.{key}"));
+                offset = Some(at);
             }
             ConfigError::Parse {
                 field,
@@ -398,17 +417,16 @@ impl Config {
             Some(line_of_offset(text, offset))
         };
         // Arrays of exact length: the reader drops extra elements (even of another type).
-        if let (Some(doc), Ok(toml::Value::Table(typed))) = (&doc, toml::Value::try_from(&config)) {
-            if let Some((field, offset, expected, found)) =
+        if let (Some(doc), Ok(toml::Value::Table(typed))) = (&doc, toml::Value::try_from(&config))
+            && let Some((field, offset, expected, found)) =
                 array_length_mismatch(doc.as_table(), &typed, "")
-            {
-                return Err(ConfigError::Length {
-                    field,
-                    line: Some(line_of_offset(text, offset)),
-                    expected,
-                    found,
-                });
-            }
+        {
+            return Err(ConfigError::Length {
+                field,
+                line: Some(line_of_offset(text, offset)),
+                expected,
+                found,
+            });
         }
         config.validate().map_err(|e| match e {
             ConfigError::Value { field, source, .. } => ConfigError::Value {
@@ -440,6 +458,49 @@ impl Config {
             source,
         })?;
         Self::from_toml_str(&text)
+    }
+
+    /// [`Config::load`], then [`Config::trial_runs`]; a failed run names the fields the file
+    /// writes in `[robot]`, `[simulation]` and `[robustness]`, with the line of the first.
+    /// `config --check` and `reproduce` load their file with it.
+    pub(crate) fn load_with_trial_runs(path: Option<&Path>) -> Result<Self, ConfigError> {
+        let Some(path) = path else {
+            return Ok(Self::default());
+        };
+        let text = read_capped(path).map_err(|source| ConfigError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        let config = Self::from_toml_str(&text)?;
+        config.trial_runs().map_err(|e| match e {
+            ConfigError::Run {
+                fields,
+                line,
+                scenario,
+                source,
+            } => {
+                let written = written_fields(&text, &["robot", "simulation", "robustness"]);
+                ConfigError::Run {
+                    fields: if written.is_empty() {
+                        fields
+                    } else {
+                        written
+                            .iter()
+                            .map(|(f, _)| f.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                    line: written
+                        .first()
+                        .map(|(_, at)| line_of_offset(&text, *at))
+                        .or(line),
+                    scenario,
+                    source,
+                }
+            }
+            other => other,
+        })?;
+        Ok(config)
     }
 
     /// `--config FILE`, or the paper's defaults without one.
@@ -544,6 +605,54 @@ impl Config {
             .check()?;
         self.reproduce_estimate(None)?.check()?;
         Ok(())
+    }
+
+    /// The runs a reproduction makes first, tried before any other work: the paper's robust PID
+    /// (eq. 32) on this file's nominal and robustness scenarios (Tables IV and VI). A run that
+    /// fails (a mass matrix that is not positive definite at the start, e.g. zero masses;
+    /// divergence under the file's disturbance or gravity; a singular pose) fails because of the
+    /// file: `config --check` and `reproduce` both call this, so the
+    /// check refuses what the reproduction would.
+    ///
+    /// With the paper's robot, simulation and robustness sections these are the paper's runs
+    /// (Tables IV and VI, tested in `delta-pid`), which are not repeated.
+    ///
+    /// # Errors
+    /// [`ConfigError::Run`] naming the scenario and what the run reported.
+    pub(crate) fn trial_runs(&self) -> Result<(), ConfigError> {
+        if self.is_paper_robot() {
+            return Ok(());
+        }
+        for kind in [ScenarioKind::Nominal, ScenarioKind::Robustness] {
+            self.scenario(kind)?
+                .run(&delta_pid::simulation::Controller::RobustPid)
+                .map_err(|source| ConfigError::Run {
+                    fields: self.changed_sections(),
+                    line: None,
+                    scenario: kind.name(),
+                    source: Box::new(source),
+                })?;
+        }
+        Ok(())
+    }
+
+    /// The sections of the tracking runs that differ from the paper's (for a message).
+    fn changed_sections(&self) -> String {
+        let paper = Self::default();
+        let mut names = Vec::new();
+        if self.robot.geometry != paper.robot.geometry {
+            names.push("robot.geometry");
+        }
+        if self.robot.masses != paper.robot.masses {
+            names.push("robot.masses");
+        }
+        if self.simulation != paper.simulation {
+            names.push("simulation");
+        }
+        if self.robustness != paper.robustness {
+            names.push("robustness");
+        }
+        names.join(", ")
     }
 
     /// The section of the file that holds the settings of `algorithm`'s kind.
@@ -865,14 +974,38 @@ fn array_length_mismatch(
             }
             continue;
         }
-        if let (Some(written), Some(read)) = (item.as_array(), value.as_array()) {
-            if written.len() != read.len() {
-                let at = item.span().map_or(0, |s| s.start);
-                return Some((path, at, read.len(), written.len()));
-            }
+        if let (Some(written), Some(read)) = (item.as_array(), value.as_array())
+            && written.len() != read.len()
+        {
+            let at = item.span().map_or(0, |s| s.start);
+            return Some((path, at, read.len(), written.len()));
         }
     }
     None
+}
+
+/// The leaf fields written under `sections` of the document `text` (dotted paths, in the
+/// order written) with their byte offsets.
+fn written_fields(text: &str, sections: &[&str]) -> Vec<(String, usize)> {
+    fn leaves(table: &dyn toml_edit::TableLike, prefix: &str, out: &mut Vec<(String, usize)>) {
+        for (key, item) in table.iter() {
+            let path = format!("{prefix}.{key}");
+            match item.as_table_like() {
+                Some(inner) => leaves(inner, &path, out),
+                None => out.push((path, item.span().map_or(0, |s| s.start))),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(doc) = toml_edit::ImDocument::parse(text) {
+        for section in sections {
+            if let Some(table) = doc.as_table().get(section).and_then(|i| i.as_table_like()) {
+                leaves(table, section, &mut out);
+            }
+        }
+    }
+    out.sort_by_key(|(_, at)| *at);
+    out
 }
 
 /// 1-based line of a byte offset.
@@ -892,10 +1025,10 @@ pub(crate) fn field_at(
         } else {
             format!("{prefix}.{key}")
         };
-        if let Some(inner) = item.as_table_like() {
-            if let Some(found) = field_at(inner, offset, &path) {
-                return Some(found);
-            }
+        if let Some(inner) = item.as_table_like()
+            && let Some(found) = field_at(inner, offset, &path)
+        {
+            return Some(found);
         }
         let in_value = item.span().is_some_and(|s| s.contains(&offset));
         let at_key = table
