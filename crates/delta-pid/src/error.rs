@@ -78,4 +78,15 @@ pub enum Error {
         /// Why it is unbounded.
         reason: &'static str,
     },
+    /// A tuning objective that needs a spec the problem was not given (the flat-phase cost of
+    /// eq. 24 without a phase-margin spec).
+    #[error("objective {objective} needs the spec {spec}: {reason}")]
+    MissingSpec {
+        /// The objective's name.
+        objective: &'static str,
+        /// The missing spec's short name.
+        spec: &'static str,
+        /// What to give.
+        reason: &'static str,
+    },
 }

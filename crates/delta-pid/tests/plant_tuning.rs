@@ -268,7 +268,11 @@ fn bad_plants_specs_and_bounds_are_structured_errors() {
     ));
     assert!(matches!(
         problem(fopdt(), PidForm::Pid, WIDE, &ms, PlantObjective::FlatPhase),
-        Err(Error::InvalidSpec { spec: "pm", .. })
+        Err(Error::MissingSpec {
+            objective: "flat-phase",
+            spec: "pm",
+            ..
+        })
     ));
     // Bounds.
     let mut bad = WIDE;

@@ -288,7 +288,9 @@ pub(crate) fn run(args: &TuneArgs, algorithm: AnyAlgorithm, generations: usize) 
         plant_problem(plant, form, bounds, filter, &specs, objective, grid).map_err(|e| {
             let flag = match e {
                 delta_pid::Error::UnboundedTuning { .. } => "--objective",
-                delta_pid::Error::InvalidSpec { .. } => "--spec",
+                delta_pid::Error::InvalidSpec { .. } | delta_pid::Error::MissingSpec { .. } => {
+                    "--spec"
+                }
                 _ => "--plant",
             };
             CliError::Flag {

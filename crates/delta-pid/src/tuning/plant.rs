@@ -646,7 +646,7 @@ impl PlantTuning {
     /// `grid`.
     ///
     /// # Errors
-    /// [`Error::InvalidSpec`] for a spec no loop can meet, a spec given twice, or a flat-phase
+    /// [`Error::InvalidSpec`] for a spec no loop can meet or a spec given twice; [`Error::MissingSpec`] for a flat-phase
     /// objective without a PM spec; [`Error::UnboundedTuning`] for an IAE objective without
     /// specs (the gain would grow to the box's end) or without integral action; [`Error::Spec`]
     /// if the Padé plant cannot be built.
@@ -677,10 +677,10 @@ impl PlantTuning {
         });
         match objective {
             PlantObjective::FlatPhase if pm.is_none() => {
-                return Err(Error::InvalidSpec {
+                return Err(Error::MissingSpec {
+                    objective: objective.name(),
                     spec: "pm",
-                    value: f64::NAN,
-                    reason: "the flat-phase objective (eq. 24) targets the phase margin: give pm>=DEG",
+                    reason: "the flat-phase cost (eq. 24) targets the phase margin: give pm>=DEG",
                 });
             }
             o if o.is_time_domain() && specs.is_empty() => {
