@@ -250,7 +250,7 @@ impl MarginWorkspace {
         m.delay_margins
             .extend(m.phase_margins.iter().map(delay_margin));
         m.delay_margin = m.delay_margins.iter().copied().reduce(f64::min);
-        let [ms, mt, dm] = peaks(l, &samples.items);
+        let [ms, mt, dm] = peaks(l, &samples.items, &m.gain_margins);
         m.ms = ms;
         m.mt = mt;
         m.disk_margin = DiskMargin::from_peak(dm);
@@ -548,8 +548,15 @@ fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor
     }
 }
 
-/// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs).
-fn peaks<L: FrequencyResponse + ?Sized>(l: &L, samples: &[GridSample]) -> [Peak; 3] {
+/// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs); also refined from
+/// each phase crossover, where the Nyquist curve is nearest −1 on its way round: a sharp peak
+/// of a nearly unstable loop (a delay turning L fast) can fall between two samples that both sit
+/// well below it.
+fn peaks<L: FrequencyResponse + ?Sized>(
+    l: &L,
+    samples: &[GridSample],
+    phase_crossovers: &[Crossing],
+) -> [Peak; 3] {
     let n = samples.len();
     let mut out = [Peak {
         omega: 0.0,
@@ -582,6 +589,17 @@ fn peaks<L: FrequencyResponse + ?Sized>(l: &L, samples: &[GridSample]) -> [Peak;
                 }
             }
             (left, v) = (v, right);
+        }
+        for c in phase_crossovers {
+            let u0 = c.omega.ln();
+            let v0 = f(u0);
+            if v0 > refined.1 {
+                let j = samples.partition_point(|s| s.u < u0);
+                let a = samples[j.saturating_sub(1).min(n - 1)].u.min(u0);
+                let b = samples[j.min(n - 1)].u.max(u0);
+                let (u, m) = brent_max(f, a, b, u0, v0);
+                refined = if m > v0 { (u, m) } else { (u0, v0) };
+            }
         }
         *peak = Peak {
             omega: refined.0.exp(),
