@@ -4,6 +4,8 @@
 //! and same seed → same bits through `swarm_opt::Parallel` (run with `--features rayon` for the
 //! real pool).
 
+mod plant_fixtures;
+
 use delta_pid::Error;
 use delta_pid::freqspec::{FrequencyGrid, TransferFunction};
 use delta_pid::swarm_opt::{AnyAlgorithm, Parallel, Problem, PsoDe, Runner};
@@ -30,29 +32,6 @@ const WIDE: PidBox = PidBox {
     td: (0.001, 10.0),
 };
 
-const ALL_SPECS: [PlantSpec; 8] = [
-    PlantSpec::PhaseMargin { min_deg: 45.0 },
-    PlantSpec::GainMargin { min_db: 6.0 },
-    PlantSpec::Crossover {
-        low: 0.1,
-        high: 10.0,
-    },
-    PlantSpec::PeakSensitivity { max: 1.7 },
-    PlantSpec::PeakComplementary { max: 1.3 },
-    PlantSpec::NoiseAttenuation {
-        omega_t: 20.0,
-        max_db: -20.0,
-    },
-    PlantSpec::DisturbanceRejection {
-        omega_s: 0.05,
-        max_db: -20.0,
-    },
-    PlantSpec::FlatPhase {
-        decades: 0.25,
-        max_deviation_deg: 20.0,
-    },
-];
-
 #[test]
 fn a_pi_that_cancels_the_lag_gives_the_integrator_with_delay_margins() {
     // SIMC's PI for the FOPDT (Kc = 1, τI = 1) cancels the pole: L = e^{−0.5 s}/s, so ωc = 1,
@@ -62,7 +41,7 @@ fn a_pi_that_cancels_the_lag_gives_the_integrator_with_delay_margins() {
         PidForm::Pi,
         WIDE,
         FilterRule::Eq23,
-        &ALL_SPECS,
+        &plant_fixtures::ALL_SPECS,
         PlantObjective::LoadIae,
         grid(),
     )
@@ -91,7 +70,7 @@ fn a_pi_that_cancels_the_lag_gives_the_integrator_with_delay_margins() {
     for (gk, s) in g.iter().zip(&r.specs) {
         assert_eq!(*gk <= 0.0, s.satisfied, "{s:?}");
     }
-    assert!(g[ALL_SPECS.len()] < 0.0);
+    assert!(g[plant_fixtures::ALL_SPECS.len()] < 0.0);
 }
 
 #[test]

@@ -5,13 +5,13 @@
 //! `tuning::PlantTuning`'s docs). Counted with an instrumented global allocator, without the
 //! libtest harness (no other thread runs); it fails by panicking.
 
+mod plant_fixtures;
+
 use std::alloc::System;
 
 use delta_pid::freqspec::{FrequencyGrid, TransferFunction};
 use delta_pid::swarm_opt::Problem;
-use delta_pid::tuning::{
-    FilterRule, PidBox, PidForm, PlantObjective, PlantSpec, TuningPlant, plant_problem,
-};
+use delta_pid::tuning::{FilterRule, PidBox, PidForm, PlantObjective, TuningPlant, plant_problem};
 use stats_alloc::{INSTRUMENTED_SYSTEM, Region, StatsAlloc};
 
 #[global_allocator]
@@ -22,28 +22,7 @@ fn main() {
     let v = std::hint::black_box(vec![1u8; 16]);
     assert!(probe.change().allocations >= 1 && v.len() == 16);
 
-    let specs = [
-        PlantSpec::PhaseMargin { min_deg: 45.0 },
-        PlantSpec::GainMargin { min_db: 6.0 },
-        PlantSpec::Crossover {
-            low: 0.1,
-            high: 10.0,
-        },
-        PlantSpec::PeakSensitivity { max: 1.7 },
-        PlantSpec::PeakComplementary { max: 1.3 },
-        PlantSpec::NoiseAttenuation {
-            omega_t: 20.0,
-            max_db: -20.0,
-        },
-        PlantSpec::DisturbanceRejection {
-            omega_s: 0.05,
-            max_db: -20.0,
-        },
-        PlantSpec::FlatPhase {
-            decades: 0.25,
-            max_deviation_deg: 20.0,
-        },
-    ];
+    let specs = plant_fixtures::ALL_SPECS;
     let grid = FrequencyGrid::new(1e-3, 1e3, 40).expect("grid");
     let bounds = PidBox::around(1.0, 1.0);
     let mut evaluations = 0;
