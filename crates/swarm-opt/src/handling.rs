@@ -1,4 +1,5 @@
-//! Constraint handling (Deb's feasibility rules, resample-until-feasible) and boundary handling.
+//! Constraint handling (Deb's feasibility rules, resample-until-feasible, the ε-constrained
+//! method) and boundary handling.
 //!
 //! **Deb's feasibility rules** (K. Deb, "An efficient constraint handling method for genetic
 //! algorithms", Comput. Methods Appl. Mech. Engrg. 186, 311–338, 2000,
@@ -14,9 +15,38 @@
 //! repeats "until it does" (step 2 literally says "if it *agrees* with" the constraints,
 //! "initialize the particle again" — read as *disagrees*, as in steps 6 and 13); we bound the repetitions by `max_retries`, count each retry as an
 //! evaluation, and after the bound keep the last candidate and rank it with Deb's rules.
+//!
+//! **The ε-constrained method** (T. Takahama, S. Sakai, "Constrained optimization by the ε
+//! constrained differential evolution with an archive and gradient-based mutation", Proc. IEEE
+//! CEC 2010, 1680–1688, doi:10.1109/CEC.2010.5586484, the winner of the CEC 2010 competition on
+//! constrained optimization; the method itself: T. Takahama, S. Sakai, "Constrained optimization
+//! by the ε constrained differential evolution with gradient-based mutation and feasible
+//! elites", Proc. IEEE CEC 2006, 1–8, doi:10.1109/CEC.2006.1688283). Candidates are compared by
+//! the **ε-level comparison** ([`epsilon_better`]): two candidates whose total violations are
+//! both ≤ ε (or equal) are ranked by objective, otherwise by violation. So while ε > 0 points
+//! slightly outside the feasible region compete on their objective, and a population can cross
+//! an infeasible gap or approach an optimum on an active constraint from both sides. The level
+//! follows the papers' schedule ([`EpsilonLevel`]):
+//!
+//! * ε(0) = φ(x_θ), the total violation of the θ-th best member of the initial population by
+//!   violation, θ = ⌈θ_rate · N⌉ (θ_rate = 0.2 in both papers);
+//! * ε(t) = ε(0) · (1 − t/T_c)^cp for t < T_c, and 0 from T_c on (both papers' eq. for the
+//!   level; cp = 5 in the 2006 paper; T_c = 0.2 · T_max in the 2010 paper).
+//!
+//! Here t counts **evaluations**, not generations (so the schedule means the same for every
+//! population size and for L-SHADE's shrinking population), and T_c is given in evaluations.
+//! From T_c on the comparison is exactly Deb's rules, so the run ends ranked by true feasibility.
+//! The population algorithms (PSO, DE, PSO-DE, jDE, L-SHADE: every comparison goes through
+//! [`Population`](crate::Population)) accept it; it is not a default anywhere. The papers'
+//! gradient-based mutation and archive are not part of this option, and without them a long
+//! ε phase can hurt: on g06 ([`G06`](crate::benchmarks::G06), an all-infeasible initial
+//! population, the objective smallest at an infeasible corner) DE/rand/1 with 20 000
+//! evaluations reaches the optimum in 9 of 10 seeds with T_c = 500 but in 0 of 10 with
+//! T_c ≥ 2000 (the population gathers at the corner while ε is large and cannot leave it),
+//! while L-SHADE does in 10 of 10 for every T_c from 500 to 4000 (`tests/epsilon.rs`).
 
 /// How candidates that violate `g(x) ≤ 0` are treated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 #[non_exhaustive]
@@ -32,6 +62,11 @@ pub enum ConstraintHandling {
         /// The most regenerations per candidate and generation.
         max_retries: usize,
     },
+    /// The ε-constrained method (Takahama & Sakai): ε-level comparisons with the level of
+    /// [`EpsilonLevel`], decreasing to 0 (Deb's rules) after `EpsilonLevel::control_evaluations`
+    /// evaluations. Serde: `{"epsilon": {"control_evaluations": 1000}}` (the other fields
+    /// defaulted).
+    Epsilon(EpsilonLevel),
 }
 
 impl ConstraintHandling {
@@ -56,9 +91,142 @@ impl ConstraintHandling {
     #[must_use]
     pub const fn max_retries(self) -> usize {
         match self {
-            Self::Deb => 0,
+            Self::Deb | Self::Epsilon(_) => 0,
             Self::Resample { max_retries } => max_retries,
         }
+    }
+}
+
+crate::params::validated_settings! {
+    /// The ε level schedule of the ε-constrained method (see the [module docs](self)):
+    /// ε(0) = the violation of the θ-th member by violation (θ = ⌈`theta` · N⌉), then
+    /// ε(t) = ε(0) (1 − t/T_c)^cp for t < T_c evaluations, 0 after. Defaults: θ rate 0.2 and
+    /// cp = 5 (Takahama & Sakai 2006), T_c = 1000 evaluations (the papers' 0.2 · T_max is a
+    /// fraction of the budget, which the handling does not know: give
+    /// [`with_control_evaluations`](Self::with_control_evaluations) for yours).
+    ///
+    /// # Example
+    /// ```
+    /// use swarm_opt::handling::EpsilonLevel;
+    /// let e = EpsilonLevel::default().with_control_evaluations(400)?;
+    /// assert_eq!(e.level(2.0, 0), 2.0);
+    /// assert!((e.level(2.0, 200) - 2.0 * 0.5f64.powi(5)).abs() < 1e-15);
+    /// assert_eq!(e.level(2.0, 400), 0.0);
+    /// assert!(EpsilonLevel::default().with_cp(-1.0).is_err());
+    /// # Ok::<(), swarm_opt::Error>(())
+    /// ```
+    pub struct EpsilonLevel via EpsilonLevelTwin = "EpsilonLevelTwin" {
+        theta: f64,
+        cp: f64,
+        control_evaluations: usize,
+    }
+    |r| EpsilonLevel::new(r.theta, r.cp, r.control_evaluations)
+}
+
+impl Default for EpsilonLevel {
+    fn default() -> Self {
+        Self::TAKAHAMA_SAKAI
+    }
+}
+
+impl EpsilonLevel {
+    /// θ rate 0.2, cp = 5, T_c = 1000 evaluations.
+    pub const TAKAHAMA_SAKAI: Self = Self {
+        theta: 0.2,
+        cp: 5.0,
+        control_evaluations: 1000,
+    };
+
+    /// A validated schedule.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`](crate::Error::ParameterOutOfRange) naming the first bad
+    /// value.
+    pub fn new(theta: f64, cp: f64, control_evaluations: usize) -> Result<Self, crate::Error> {
+        Self::default()
+            .with_theta(theta)?
+            .with_cp(cp)?
+            .with_control_evaluations(control_evaluations)
+    }
+    /// The θ rate ∈ (0, 1]: ε(0) is the violation of the ⌈θ · N⌉-th member by violation.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`](crate::Error::ParameterOutOfRange).
+    pub fn with_theta(mut self, theta: f64) -> Result<Self, crate::Error> {
+        if !(theta > 0.0 && theta <= 1.0) {
+            return Err(crate::Error::ParameterOutOfRange {
+                name: "epsilon theta",
+                value: theta,
+                range: "(0, 1]",
+            });
+        }
+        self.theta = theta;
+        Ok(self)
+    }
+    /// The exponent cp > 0 (finite) of the schedule.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`](crate::Error::ParameterOutOfRange).
+    pub fn with_cp(mut self, cp: f64) -> Result<Self, crate::Error> {
+        if !(cp > 0.0 && cp.is_finite()) {
+            return Err(crate::Error::ParameterOutOfRange {
+                name: "epsilon cp",
+                value: cp,
+                range: "(0, inf)",
+            });
+        }
+        self.cp = cp;
+        Ok(self)
+    }
+    /// T_c ≥ 1: the evaluation count from which ε = 0.
+    ///
+    /// # Errors
+    /// [`Error::ParameterOutOfRange`](crate::Error::ParameterOutOfRange).
+    pub fn with_control_evaluations(mut self, evaluations: usize) -> Result<Self, crate::Error> {
+        if evaluations == 0 {
+            return Err(crate::Error::ParameterOutOfRange {
+                name: "epsilon control evaluations",
+                value: 0.0,
+                range: "[1, inf)",
+            });
+        }
+        self.control_evaluations = evaluations;
+        Ok(self)
+    }
+    /// The θ rate.
+    #[must_use]
+    pub fn theta(&self) -> f64 {
+        self.theta
+    }
+    /// The exponent cp.
+    #[must_use]
+    pub fn cp(&self) -> f64 {
+        self.cp
+    }
+    /// T_c in evaluations.
+    #[must_use]
+    pub fn control_evaluations(&self) -> usize {
+        self.control_evaluations
+    }
+    /// ε(t) = ε(0) (1 − t/T_c)^cp for t < T_c evaluations, else 0.
+    #[must_use]
+    pub fn level(&self, epsilon0: f64, evaluations: usize) -> f64 {
+        if evaluations >= self.control_evaluations {
+            return 0.0;
+        }
+        let r = 1.0 - evaluations as f64 / self.control_evaluations as f64;
+        epsilon0 * r.powf(self.cp)
+    }
+    /// ε(0) from the members' total violations: the ⌈θ · N⌉-th smallest. Reorders `scratch`
+    /// (which holds the violations on entry; no allocation).
+    pub(crate) fn initial_level(&self, scratch: &mut [f64]) -> f64 {
+        if scratch.is_empty() {
+            return 0.0;
+        }
+        let n = scratch.len();
+        let k = ((self.theta * n as f64).ceil() as usize).clamp(1, n) - 1;
+        let (_, v, _) = scratch.select_nth_unstable_by(k, f64::total_cmp);
+        if v.is_finite() { *v } else { 0.0 }
     }
 }
 
@@ -175,6 +343,31 @@ pub fn deb_better(fa: f64, va: f64, fb: f64, vb: f64) -> bool {
         (true, false) => true,
         (false, true) => false,
         (false, false) => va < vb,
+    }
+}
+
+/// The ε-level comparison (Takahama & Sakai): is `a = (objective, violation)` strictly better
+/// than `b` at level `epsilon`? Both violations ≤ ε, or equal: the smaller objective; otherwise
+/// the smaller violation. At `epsilon <= 0` this is exactly [`deb_better`].
+///
+/// ```
+/// use swarm_opt::handling::{deb_better, epsilon_better};
+/// // A slightly infeasible point with a lower objective wins at ε = 0.1, not under Deb.
+/// assert!(epsilon_better(1.0, 0.05, 2.0, 0.0, 0.1));
+/// assert!(!deb_better(1.0, 0.05, 2.0, 0.0));
+/// // Beyond ε the violation decides.
+/// assert!(!epsilon_better(1.0, 0.5, 2.0, 0.0, 0.1));
+/// ```
+#[inline]
+#[must_use]
+pub fn epsilon_better(fa: f64, va: f64, fb: f64, vb: f64, epsilon: f64) -> bool {
+    if epsilon <= 0.0 {
+        return deb_better(fa, va, fb, vb);
+    }
+    if (va <= epsilon && vb <= epsilon) || va == vb {
+        fa < fb
+    } else {
+        va < vb
     }
 }
 

@@ -30,7 +30,7 @@ pub use algorithm::{Algorithm, AnyAlgorithm, AnyState};
 pub use cmaes::{CmaEs, CmaState, CmaStop};
 pub use de::{De, DeSettings, DeStrategy};
 pub use error::Error;
-pub use handling::{BoundaryHandling, ConstraintHandling};
+pub use handling::{BoundaryHandling, ConstraintHandling, EpsilonLevel};
 pub use jde::{Jde, JdeState};
 pub use lshade::{Lshade, LshadeState};
 pub use multi::{MultiProblem, validate_multi_problem};

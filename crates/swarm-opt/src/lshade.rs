@@ -33,11 +33,14 @@
 //! evaluation limit.
 //!
 //! Under constraints the comparisons are Deb's rules; the improvement `Δ_i` is `|f(x_i) − f(u_i)|`
-//! for a feasible parent and the drop in total violation otherwise.
+//! for a feasible parent and the drop in total violation otherwise. Under
+//! [`ConstraintHandling::Epsilon`] every comparison (ranking, selection, size reduction) is the
+//! ε-level comparison, and `Δ_i` is the objective's change when the two were compared by
+//! objective.
 
 use crate::Error;
 use crate::algorithm::Algorithm;
-use crate::handling::{ConstraintHandling, deb_better};
+use crate::handling::{ConstraintHandling, epsilon_better};
 use crate::params::validated_settings;
 use crate::population::{Population, Rows};
 use crate::problem::{Problem, validate_problem};
@@ -426,7 +429,9 @@ impl Algorithm for Lshade {
                 algorithm: "L-SHADE",
             });
         }
-        // Rank the members by Deb's rules (ties by index: a total order, so deterministic).
+        // Rank the members by Deb's rules, or the ε-level comparison at the level of the last
+        // generation (ties by index: a total order, so deterministic).
+        let eps = population.epsilon();
         let order = &mut order[..np];
         for (k, o) in order.iter_mut().enumerate() {
             *o = k;
@@ -437,9 +442,9 @@ impl Algorithm for Lshade {
                 population.personal_best_violations(),
             );
             order.sort_unstable_by(|&a, &b| {
-                if deb_better(fo[a], vo[a], fo[b], vo[b]) {
+                if epsilon_better(fo[a], vo[a], fo[b], vo[b], eps) {
                     Ordering::Less
-                } else if deb_better(fo[b], vo[b], fo[a], vo[a]) {
+                } else if epsilon_better(fo[b], vo[b], fo[a], vo[a], eps) {
                     Ordering::Greater
                 } else {
                     a.cmp(&b)
@@ -520,7 +525,7 @@ impl Algorithm for Lshade {
                 population.personal_best_objectives()[i],
                 population.personal_best_violations()[i],
             );
-            if deb_better(ft, vt, fp, vp) {
+            if population.better(ft, vt, fp, vp) {
                 if *archive_limit >= 1 {
                     let slot = if *archive_len < *archive_limit {
                         *archive_len += 1;
@@ -532,7 +537,13 @@ impl Algorithm for Lshade {
                 }
                 success_f.push(trial_f[i]);
                 success_cr.push(trial_cr[i]);
-                success_weight.push(if vp <= 0.0 { (fp - ft).abs() } else { vp - vt });
+                let eps = population.epsilon();
+                let by_objective = (vp <= eps && vt <= eps) || vp == vt;
+                success_weight.push(if vp <= 0.0 || (eps > 0.0 && by_objective) {
+                    (fp - ft).abs()
+                } else {
+                    vp - vt
+                });
             }
             population.commit_trial_point(i);
             let improved = population.select_trial(i, false);

@@ -20,7 +20,7 @@
 //! algorithm from these pieces alone.
 
 use crate::Error;
-use crate::handling::{ConstraintHandling, deb_better, deb_not_worse};
+use crate::handling::{ConstraintHandling, epsilon_better};
 use crate::problem::{Problem, check_values, validate_problem};
 use crate::state::State;
 use rand::Rng;
@@ -39,7 +39,9 @@ use rand::Rng;
 ///
 /// Points are stored row-major in flat slices (`population × dimension`);
 /// [`position`](Population::position), [`personal_best`](Population::personal_best) etc. give one
-/// row. Every comparison uses Deb's feasibility rules (see [`handling`](crate::handling)). All
+/// row. Every comparison uses Deb's feasibility rules (see [`handling`](crate::handling)), or
+/// under [`ConstraintHandling::Epsilon`] the ε-level comparison at the current
+/// [`epsilon`](Population::epsilon) (0, i.e. Deb's rules, otherwise). All
 /// buffers, velocities included, are allocated once by [`Population::new`]; no primitive
 /// allocates (unless NaN is reported: the error carries the point).
 ///
@@ -96,6 +98,9 @@ pub struct Population {
     improved: Vec<bool>,
     generation: usize,
     evaluations: usize,
+    // The ε-constrained method's ε(0) and current level (both 0 unless its handling is used).
+    epsilon0: f64,
+    epsilon: f64,
 
     // Scratch, allocated once.
     trial: Vec<f64>,
@@ -179,6 +184,8 @@ impl Population {
             improved: vec![false; np],
             generation: 0,
             evaluations: 0,
+            epsilon0: 0.0,
+            epsilon: 0.0,
             trial: vec![0.0; np * dim],
             trial_velocity: vec![0.0; np * dim],
             trial_objective: vec![f64::INFINITY; np],
@@ -253,6 +260,20 @@ impl Population {
     #[must_use]
     pub fn evaluations(&self) -> usize {
         self.evaluations
+    }
+    /// The ε level every comparison uses now: under [`ConstraintHandling::Epsilon`] the
+    /// schedule's ε(t) at the evaluation count of the last
+    /// [`generate_and_evaluate`](Self::generate_and_evaluate); otherwise 0 (Deb's rules).
+    #[must_use]
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+    /// Is `a = (objective, violation)` strictly better than `b` at the current ε level (Deb's
+    /// rules at ε = 0)?
+    #[inline]
+    #[must_use]
+    pub fn better(&self, fa: f64, va: f64, fb: f64, vb: f64) -> bool {
+        epsilon_better(fa, va, fb, vb, self.epsilon)
     }
 
     /// All current positions, row-major (`population × dimension`).
@@ -462,6 +483,9 @@ impl Population {
         R: Rng + ?Sized,
         G: FnMut(TrialRow<'_>, &mut R),
     {
+        if let ConstraintHandling::Epsilon(level) = handling {
+            self.epsilon = level.level(self.epsilon0, self.evaluations);
+        }
         let mut pending = core::mem::take(&mut self.pending);
         pending.clear();
         match rows {
@@ -509,10 +533,11 @@ impl Population {
             .copy_from_slice(&self.trial_constraints[i * m..(i + 1) * m]);
     }
 
-    /// Replaces personal best `i` by current position `i` if that is strictly better (Deb);
+    /// Replaces personal best `i` by current position `i` if that is strictly better (Deb's
+    /// rules, or the ε-level comparison: [`better`](Self::better));
     /// returns whether it did.
     pub fn update_personal_best(&mut self, i: usize) -> bool {
-        if !deb_better(
+        if !self.better(
             self.objectives[i],
             self.violations[i],
             self.best_objectives[i],
@@ -531,7 +556,7 @@ impl Population {
     }
 
     /// DE selection: replaces personal best `i` by trial `i` if the trial is better (`strict`) or
-    /// not worse (`!strict`) by Deb's rules; returns whether it did.
+    /// not worse (`!strict`) by Deb's rules (or the ε-level comparison); returns whether it did.
     pub fn select_trial(&mut self, i: usize, strict: bool) -> bool {
         let (ft, vt, fb, vb) = (
             self.trial_objective[i],
@@ -540,9 +565,9 @@ impl Population {
             self.best_violations[i],
         );
         let accept = if strict {
-            deb_better(ft, vt, fb, vb)
+            self.better(ft, vt, fb, vb)
         } else {
-            deb_not_worse(ft, vt, fb, vb)
+            !self.better(fb, vb, ft, vt)
         };
         if !accept {
             return false;
@@ -556,10 +581,11 @@ impl Population {
         true
     }
 
-    /// Makes personal best `i` the global best if it is strictly better (Deb).
+    /// Makes personal best `i` the global best if it is strictly better (Deb, or the
+    /// ε-level comparison).
     pub fn offer_global_best(&mut self, i: usize) {
         let b = self.best;
-        if deb_better(
+        if self.better(
             self.best_objectives[i],
             self.best_violations[i],
             self.best_objectives[b],
@@ -656,13 +682,23 @@ impl Population {
         self.best_violations.copy_from_slice(&self.violations);
         self.best_constraints.copy_from_slice(&self.constraints);
         self.improved.fill(true);
+        if let ConstraintHandling::Epsilon(level) = handling {
+            // ε(0): the θ-th smallest violation of the initial population (scratch: batch_f).
+            let scratch = &mut self.batch_f[..np];
+            scratch.copy_from_slice(&self.violations);
+            self.epsilon0 = level.initial_level(scratch);
+            self.epsilon = level.level(self.epsilon0, 0);
+        } else {
+            self.epsilon0 = 0.0;
+            self.epsilon = 0.0;
+        }
         self.best = 0;
         self.rescan_global_best();
         self.generation = 0;
         Ok(())
     }
 
-    /// Removes the worst members (Deb's rules; of equals, the first found) until `n` remain,
+    /// Removes the worst members (Deb's rules or the ε-level comparison; of equals, the first found) until `n` remain,
     /// keeping the others in order (L-SHADE's population size reduction). Buffers keep their
     /// capacity, so nothing is allocated or freed; the population cannot grow back. `n` is
     /// clamped to `1..=population()`.
@@ -672,7 +708,7 @@ impl Population {
         while self.np > n {
             let mut worst = 0;
             for j in 1..self.np {
-                if deb_better(
+                if self.better(
                     self.best_objectives[worst],
                     self.best_violations[worst],
                     self.best_objectives[j],

@@ -4,8 +4,8 @@
 
 use swarm_opt::benchmarks::{G06, Rastrigin};
 use swarm_opt::{
-    AnyAlgorithm, BoundaryHandling, CmaEs, ConstraintHandling, De, DeStrategy, Jde, Lshade,
-    Problem, Pso, PsoDe, Report, Runner, UpdateOrder,
+    AnyAlgorithm, BoundaryHandling, CmaEs, ConstraintHandling, De, DeStrategy, EpsilonLevel, Jde,
+    Lshade, Problem, Pso, PsoDe, Report, Runner, UpdateOrder,
 };
 
 fn algorithms() -> Vec<AnyAlgorithm> {
@@ -48,6 +48,23 @@ fn algorithms() -> Vec<AnyAlgorithm> {
             .with_max_evaluations(2000)
             .unwrap()
             .with_constraint_handling(ConstraintHandling::resample())
+            .into(),
+        // The ε-constrained method, its level still above 0 for most of the 20 generations.
+        De::default()
+            .with_constraint_handling(ConstraintHandling::Epsilon(
+                EpsilonLevel::default()
+                    .with_control_evaluations(800)
+                    .unwrap(),
+            ))
+            .into(),
+        Lshade::default()
+            .with_max_evaluations(2000)
+            .unwrap()
+            .with_constraint_handling(ConstraintHandling::Epsilon(
+                EpsilonLevel::default()
+                    .with_control_evaluations(800)
+                    .unwrap(),
+            ))
             .into(),
     ]
 }

@@ -79,7 +79,7 @@ fn main() {
     cma_allocates_only_at_restarts(&Rastrigin::new(5));
     cma_allocates_only_at_restarts(&G06);
     println!(
-        "no_alloc: 0 allocations in 30 steps of each of 17 algorithm settings on 2 problems; CMA-ES only at restarts"
+        "no_alloc: 0 allocations in 30 steps of each of 19 algorithm settings on 2 problems; CMA-ES only at restarts"
     );
     nsga2_generations_do_not_allocate();
     println!("no_alloc: 0 allocations in 30 NSGA-II generations on ZDT1 and TNK");
@@ -121,7 +121,12 @@ fn generations_do_not_allocate() {
     assert!(probe.change().allocations >= 1 && v.len() == 16);
 
     let resample = ConstraintHandling::resample();
-    let algorithms: [AnyAlgorithm; 17] = [
+    let epsilon = ConstraintHandling::Epsilon(
+        swarm_opt::EpsilonLevel::default()
+            .with_control_evaluations(1000)
+            .unwrap(),
+    );
+    let algorithms: [AnyAlgorithm; 19] = [
         Pso::default().into(),
         Pso::default()
             .with_boundary(BoundaryHandling::Reflect)
@@ -161,6 +166,12 @@ fn generations_do_not_allocate() {
             .with_max_evaluations(3000)
             .unwrap()
             .with_constraint_handling(resample)
+            .into(),
+        De::default().with_constraint_handling(epsilon).into(),
+        Lshade::default()
+            .with_max_evaluations(3000)
+            .unwrap()
+            .with_constraint_handling(epsilon)
             .into(),
     ];
     for a in algorithms {
