@@ -16,12 +16,26 @@
 //! evaluations of each run to a Nelder–Mead polish from its best point (`Runner::polish`, the
 //! global search gets budget / K − N; the polish's evaluations are counted).
 //!
+//! `--epsilon TC[,CP[,THETA]]` runs the population algorithms (not CMA-ES or Nelder–Mead, which
+//! have no constraint-handling setting) under the ε-constrained method
+//! (`ConstraintHandling::Epsilon`): ε reaches 0 after TC evaluations, exponent CP (default 5),
+//! θ rate THETA (default 0.2).
+//!
+//! Compositions tried (every evaluation counted): `--cma-polish N,SIGMA` gives the last N
+//! evaluations to one CMA-ES run (σ = SIGMA of the ranges, no restarts) from the global run's
+//! best point; `--handoff N,ALGORITHM` runs the named algorithm for N evaluations, then
+//! ALGORITHM from its final population (as start points, same population size) for the rest;
+//! `--lshade-p P` sets L-SHADE's p.
+//!
 //! Every algorithm gets the same evaluation budget (checked between generations, so a run may
 //! overshoot by less than one generation; L-SHADE gets it as its own `max_evaluations`, so its
 //! population shrinks over exactly this budget; PSO-DE's extra DE steps count as evaluations).
 
 use delta_pid::freqspec::LoopSpec;
-use delta_pid::swarm_opt::{AnyAlgorithm, NelderMead, Problem, Runner};
+use delta_pid::swarm_opt::{
+    Algorithm, AnyAlgorithm, ChaCha8Rng, CmaEs, ConstraintHandling, EpsilonLevel, NelderMead,
+    Problem, Runner, State, rand::SeedableRng,
+};
 use delta_pid::tuning::{
     BEST_KNOWN, Eq23Pid, FlatPhase, GainBounds, NUM_CONSTRAINTS, SearchScale, TuningProblem,
 };
@@ -34,6 +48,10 @@ fn main() {
     let mut runs = 1usize;
     let mut polish = 0usize;
     let mut first_seed = 0u64;
+    let mut epsilon: Option<EpsilonLevel> = None;
+    let mut cma_polish: Option<(usize, f64)> = None;
+    let mut handoff: Option<(usize, String)> = None;
+    let mut lshade_p: Option<f64> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -45,6 +63,31 @@ fn main() {
             "--runs" => runs = value.parse().expect("--runs K"),
             "--polish" => polish = value.parse().expect("--polish N"),
             "--first-seed" => first_seed = value.parse().expect("--first-seed S"),
+            "--lshade-p" => lshade_p = Some(value.parse().expect("--lshade-p P")),
+            "--handoff" => {
+                let (n, a) = value.split_once(',').expect("--handoff N,ALGORITHM");
+                handoff = Some((n.parse().expect("N"), a.to_owned()));
+            }
+            "--cma-polish" => {
+                let (n, s) = value.split_once(',').expect("--cma-polish N,SIGMA");
+                cma_polish = Some((n.parse().expect("N"), s.parse().expect("SIGMA")));
+            }
+            "--epsilon" => {
+                let parts: Vec<&str> = value.split(',').collect();
+                let tc = parts[0].parse().expect("--epsilon TC[,CP[,THETA]]");
+                let mut level = EpsilonLevel::default()
+                    .with_control_evaluations(tc)
+                    .expect("TC >= 1");
+                if let Some(cp) = parts.get(1) {
+                    level = level.with_cp(cp.parse().expect("CP")).expect("CP > 0");
+                }
+                if let Some(theta) = parts.get(2) {
+                    level = level
+                        .with_theta(theta.parse().expect("THETA"))
+                        .expect("THETA in (0, 1]");
+                }
+                epsilon = Some(level);
+            }
             other => {
                 eprintln!("unknown argument {other}");
                 std::process::exit(2);
@@ -65,6 +108,14 @@ fn main() {
         "eq. 29, log scale, budget {budget} evaluations ({runs} run(s) of {} each, the last {polish} a polish), {seeds} seeds from {first_seed}; BEST_KNOWN cost {best:.6}",
         budget / runs
     );
+    if let Some(level) = epsilon {
+        println!(
+            "population algorithms under the epsilon-constrained method: T_c = {} evaluations, cp = {}, theta = {}",
+            level.control_evaluations(),
+            level.cp(),
+            level.theta()
+        );
+    }
     println!();
     println!(
         "| algorithm | success (cost ≤ 1.01 · best known, feasible) | median cost | worst cost | median evaluations |"
@@ -76,9 +127,22 @@ fn main() {
             Some(n) => a.with_population(n).expect("a valid population"),
             None => a,
         };
-        let part = budget / runs - polish;
+        let a = match (epsilon, a.constraint_handling()) {
+            (Some(level), Some(_)) => {
+                a.with_constraint_handling(ConstraintHandling::Epsilon(level))
+            }
+            _ => a,
+        };
+        let cma_n = cma_polish.map_or(0, |c| c.0);
+        let part = budget / runs - polish - cma_n;
         let a = match a {
-            AnyAlgorithm::Lshade(l) => l.with_max_evaluations(part).expect("budget > 0").into(),
+            AnyAlgorithm::Lshade(l) => {
+                let l = l.with_max_evaluations(part).expect("budget > 0");
+                match lshade_p {
+                    Some(p) => l.with_p(p).expect("p in (0, 1]").into(),
+                    None => l.into(),
+                }
+            }
             other => other,
         };
         let mut costs = Vec::new();
@@ -98,7 +162,57 @@ fn main() {
                             .expect("polish > 0"),
                     );
                 }
-                let report = runner.run().expect("valid settings");
+                let mut report = if let Some((first, ref second)) = handoff {
+                    let (r1, st) = Runner::new(&problem, a)
+                        .seed(seed + 1000 * r)
+                        .unlimited_generations()
+                        .max_evaluations(first)
+                        .run_with_state()
+                        .expect("valid settings");
+                    let starts = st.as_population().expect("a population").personal_bests();
+                    let b: AnyAlgorithm = second.parse().expect("an algorithm name");
+                    let rest = part - r1.evaluations;
+                    let b = match b {
+                        AnyAlgorithm::Lshade(l) => {
+                            let n = l.with_max_evaluations(rest).expect("budget > 0");
+                            let np = starts.len() / 3;
+                            n.with_population(np).expect("population").into()
+                        }
+                        other => other.with_population(starts.len() / 3).expect("np"),
+                    };
+                    let mut r2 = Runner::new(&problem, b)
+                        .seed(seed + 1000 * r + 500)
+                        .starts(starts)
+                        .unlimited_generations()
+                        .max_evaluations(rest)
+                        .run()
+                        .expect("valid settings");
+                    r2.evaluations += r1.evaluations;
+                    r2
+                } else {
+                    runner.run().expect("valid settings")
+                };
+                if let Some((n, sigma)) = cma_polish {
+                    let local = CmaEs::default()
+                        .with_sigma(sigma)
+                        .expect("sigma > 0")
+                        .with_restarts(0);
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed + 7777);
+                    let mut st = local
+                        .init_at(&problem, &report.x)
+                        .expect("a start in the box");
+                    while st.evaluations() < n && !st.is_converged() {
+                        local
+                            .step(&problem, &mut st, &mut rng)
+                            .expect("valid settings");
+                    }
+                    let r = (st.best_objective(), st.best_is_feasible(), st.evaluations());
+                    report.evaluations += r.2;
+                    if r.1 && (!report.feasible || r.0 < report.objective) {
+                        report.objective = r.0;
+                        report.feasible = true;
+                    }
+                }
                 if report.feasible {
                     cost = cost.min(report.objective);
                 }
