@@ -364,7 +364,7 @@ pub fn epsilon_better(fa: f64, va: f64, fb: f64, vb: f64, epsilon: f64) -> bool 
     if epsilon <= 0.0 {
         return deb_better(fa, va, fb, vb);
     }
-    if (va <= epsilon && vb <= epsilon) || va == vb {
+    if (va <= epsilon && vb <= epsilon) || va.total_cmp(&vb).is_eq() {
         fa < fb
     } else {
         va < vb

@@ -538,7 +538,7 @@ impl Algorithm for Lshade {
                 success_f.push(trial_f[i]);
                 success_cr.push(trial_cr[i]);
                 let eps = population.epsilon();
-                let by_objective = (vp <= eps && vt <= eps) || vp == vt;
+                let by_objective = (vp <= eps && vt <= eps) || vp.total_cmp(&vt).is_eq();
                 success_weight.push(if vp <= 0.0 || (eps > 0.0 && by_objective) {
                     (fp - ft).abs()
                 } else {

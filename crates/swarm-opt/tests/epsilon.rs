@@ -46,7 +46,7 @@ fn the_level_follows_the_schedule_and_ends_at_zero() {
     }
     assert!(pop.evaluations() > 1500);
     // From T_c on the level is 0: the comparisons are Deb's rules again.
-    assert_eq!(pop.epsilon(), 0.0);
+    assert_eq!(pop.epsilon().to_bits(), 0.0f64.to_bits());
 }
 
 #[test]
@@ -56,7 +56,7 @@ fn deb_handling_keeps_the_level_at_zero() {
     let mut pop = de.init(&G06, &mut rng).unwrap();
     for _ in 0..5 {
         de.step(&G06, &mut pop, &mut rng).unwrap();
-        assert_eq!(pop.epsilon(), 0.0);
+        assert_eq!(pop.epsilon().to_bits(), 0.0f64.to_bits());
     }
 }
 
@@ -180,6 +180,6 @@ fn every_population_algorithm_accepts_it() {
         }
         let pop = state.as_population().unwrap();
         assert!(pop.evaluations() > 500);
-        assert_eq!(pop.epsilon(), 0.0, "{}", a.key());
+        assert_eq!(pop.epsilon().to_bits(), 0.0f64.to_bits(), "{}", a.key());
     }
 }
