@@ -3,7 +3,7 @@
 
 use clap::{Args, ValueEnum};
 use delta_pid::simulation::{Scenario, ScenarioKind};
-use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, GenerationRecord};
+use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, EpsilonLevel, GenerationRecord};
 use delta_pid::tuning::{
     Aggregate, Eq23Pid, Tracking, TrackingReport, TrackingScenario, TuningProblem, analyse,
     tune_best_of,
@@ -38,6 +38,11 @@ pub(crate) struct TuneArgs {
     /// (default: the config's, deb).
     #[arg(long, value_enum)]
     pub(crate) constraints: Option<ConstraintChoice>,
+    /// The ε-constrained method instead (Takahama & Sakai; population algorithms only):
+    /// ε-level comparisons, ε falling to 0 (Deb's rules) after N evaluations, θ 0.2, cp 5. The
+    /// papers' rule is N = 0.2 of the budget, e.g. 510 for NP 50 × 51 generations.
+    #[arg(long, value_name = "N")]
+    pub(crate) epsilon: Option<usize>,
     /// Search scale: linear (the paper's Kp, Ti, Td) or log (ln Kp, ln Ti, ln Td; same box)
     /// (default: the config's, linear).
     #[arg(long, value_enum)]
@@ -207,6 +212,7 @@ fn parse_algorithm(s: &str) -> Result<AnyAlgorithm, String> {
 fn constraints_name(c: Option<ConstraintHandling>) -> Option<&'static str> {
     c.map(|c| match c {
         ConstraintHandling::Resample { .. } => "resample",
+        ConstraintHandling::Epsilon(_) => "epsilon",
         _ => "deb",
     })
 }
@@ -238,6 +244,22 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     }
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
+    }
+    if let Some(n) = args.epsilon {
+        let level = EpsilonLevel::default()
+            .with_control_evaluations(n)
+            .map_err(|e| CliError::Flag {
+                flag: "--epsilon".into(),
+                source: e.into(),
+            })?;
+        let epsilon = ConstraintHandling::Epsilon(level);
+        algorithm = algorithm.with_constraint_handling(epsilon);
+        // CMA-ES and Nelder–Mead keep their own rules.
+        if args.constraints.is_some() || algorithm.constraint_handling() != Some(epsilon) {
+            return Err(CliError::Usage(
+                "--epsilon replaces --constraints and needs pso, de, pso-de, jde or lshade".into(),
+            ));
+        }
     }
     if args.adrc_reference.is_some()
         && !(args.family.family == Family::Adrc && args.objective == ObjectiveChoice::Tracking)
