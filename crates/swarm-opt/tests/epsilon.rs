@@ -183,3 +183,27 @@ fn every_population_algorithm_accepts_it() {
         assert_eq!(pop.epsilon().to_bits(), 0.0f64.to_bits(), "{}", a.key());
     }
 }
+
+/// The handling deserialises through the same checks (feature `serde`), the other fields
+/// defaulted.
+#[cfg(feature = "serde")]
+#[test]
+fn serde_reads_the_schedule_and_refuses_bad_values() {
+    let h: ConstraintHandling =
+        serde_json::from_str(r#"{"epsilon": {"control_evaluations": 510}}"#).unwrap();
+    assert_eq!(h, epsilon(510));
+    let back: ConstraintHandling =
+        serde_json::from_str(&serde_json::to_string(&h).unwrap()).unwrap();
+    assert_eq!(back, h);
+    for bad in [
+        r#"{"epsilon": {"cp": -1.0}}"#,
+        r#"{"epsilon": {"theta": 0.0}}"#,
+        r#"{"epsilon": {"control_evaluations": 0}}"#,
+        r#"{"epsilon": {"tc": 5}}"#,
+    ] {
+        assert!(
+            serde_json::from_str::<ConstraintHandling>(bad).is_err(),
+            "{bad}"
+        );
+    }
+}
