@@ -164,23 +164,65 @@ pub fn trial_vector<R: Rng + ?Sized>(
     let r2 = distinct(rng, np, &[i, r1]);
     let r3 = distinct(rng, np, &[i, r1, r2]);
     let jrand = rng.random_range(0..d);
-    let b = row.best;
-    for j in 0..d {
-        let target = x[i * d + j];
-        let take_mutant = j == jrand || rng.random::<f64>() < k.cr;
-        let u = if take_mutant {
-            match k.strategy {
-                DeStrategy::Rand1Bin => x[r1 * d + j] + k.f * (x[r2 * d + j] - x[r3 * d + j]),
-                DeStrategy::Best1Bin => x[b * d + j] + k.f * (x[r1 * d + j] - x[r2 * d + j]),
-                DeStrategy::CurrentToBest1Bin => {
-                    target + k.f * (x[b * d + j] - target) + k.f * (x[r1 * d + j] - x[r2 * d + j])
-                }
-            }
-        } else {
-            target
-        };
-        let (lo, hi) = row.bounds[j];
-        row.trial[j] = boundary.apply(u, lo, hi, rng).0;
+    let member = |r: usize| &x[r * d..][..d];
+    let (target, f) = (member(i), k.f);
+    let out = Crossover {
+        trial: row.trial,
+        bounds: row.bounds,
+        target,
+        jrand,
+        cr: k.cr,
+        boundary,
+    };
+    // One loop per strategy (the same arithmetic as the table above, term by term).
+    match k.strategy {
+        DeStrategy::Rand1Bin => {
+            let (a, b, c) = (member(r1), member(r2), member(r3));
+            out.apply(rng, |j| a[j] + f * (b[j] - c[j]));
+        }
+        DeStrategy::Best1Bin => {
+            let (best, a, b) = (member(row.best), member(r1), member(r2));
+            out.apply(rng, |j| best[j] + f * (a[j] - b[j]));
+        }
+        DeStrategy::CurrentToBest1Bin => {
+            let (best, a, b) = (member(row.best), member(r1), member(r2));
+            out.apply(rng, |j| {
+                target[j] + f * (best[j] - target[j]) + f * (a[j] - b[j])
+            });
+        }
+    }
+}
+
+/// Binomial crossover of a mutant with `target` into `trial`, then the boundary rule.
+struct Crossover<'a> {
+    trial: &'a mut [f64],
+    bounds: &'a [(f64, f64)],
+    target: &'a [f64],
+    jrand: usize,
+    cr: f64,
+    boundary: BoundaryHandling,
+}
+
+impl Crossover<'_> {
+    /// `u_j = mutant(j)` if `j = j_rand` or `rand_j < CR` (no number is drawn for `j_rand`),
+    /// else `target_j`; out-of-box coordinates repaired by the boundary rule.
+    #[inline(always)]
+    fn apply<R: Rng + ?Sized>(self, rng: &mut R, mutant: impl Fn(usize) -> f64) {
+        let d = self.target.len();
+        let (trial, bounds, target) = (&mut self.trial[..d], &self.bounds[..d], self.target);
+        for j in 0..d {
+            let u = if j == self.jrand || rng.random::<f64>() < self.cr {
+                mutant(j)
+            } else {
+                target[j]
+            };
+            let (lo, hi) = bounds[j];
+            trial[j] = if u >= lo && u <= hi {
+                u
+            } else {
+                self.boundary.apply(u, lo, hi, rng).0
+            };
+        }
     }
 }
 

@@ -431,12 +431,13 @@ impl Algorithm for Lshade {
         for (k, o) in order.iter_mut().enumerate() {
             *o = k;
         }
+        let p_num = ((self.p * np as f64).round() as usize).clamp(2, np);
         {
             let (fo, vo) = (
                 population.personal_best_objectives(),
                 population.personal_best_violations(),
             );
-            order.sort_unstable_by(|&a, &b| {
+            let by_rank = |&a: &usize, &b: &usize| {
                 if deb_better(fo[a], vo[a], fo[b], vo[b]) {
                     Ordering::Less
                 } else if deb_better(fo[b], vo[b], fo[a], vo[a]) {
@@ -444,9 +445,12 @@ impl Algorithm for Lshade {
                 } else {
                     a.cmp(&b)
                 }
-            });
+            };
+            // Only the p·N best are used, in rank order: select them, then sort them (the
+            // same prefix as a full sort, the order being total).
+            order.select_nth_unstable_by(p_num - 1, by_rank);
+            order[..p_num].sort_unstable_by(by_rank);
         }
-        let p_num = ((self.p * np as f64).round() as usize).clamp(2, np);
         let h = self.memory_size;
         let (alen, arch) = (*archive_len, &archive[..*archive_len * d]);
         let pbest_pool = &order[..p_num];
@@ -492,11 +496,13 @@ impl Algorithm for Lshade {
                     &arch[(r2 - np) * d..(r2 - np + 1) * d]
                 };
                 let jrand = rng.random_range(0..d);
+                let (xs, xp, x1) = (&x[i * d..][..d], &x[pbest * d..][..d], &x[r1 * d..][..d]);
+                let (x_r2, bounds, trial) = (&x_r2[..d], &row.bounds[..d], &mut row.trial[..d]);
                 for j in 0..d {
-                    let xi = x[i * d + j];
-                    row.trial[j] = if j == jrand || rng.random::<f64>() < cr {
-                        let v = xi + f * (x[pbest * d + j] - xi) + f * (x[r1 * d + j] - x_r2[j]);
-                        let (lo, hi) = row.bounds[j];
+                    let xi = xs[j];
+                    trial[j] = if j == jrand || rng.random::<f64>() < cr {
+                        let v = xi + f * (xp[j] - xi) + f * (x1[j] - x_r2[j]);
+                        let (lo, hi) = bounds[j];
                         if v < lo {
                             0.5 * (lo + xi)
                         } else if v > hi {

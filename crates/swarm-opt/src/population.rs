@@ -411,29 +411,33 @@ impl Population {
         }
     }
 
-    /// Evaluates the trial rows listed in `rows`, in one batch.
+    /// Evaluates the trial rows listed in `rows` (in increasing order), in one batch. Rows that
+    /// are consecutive (every member, or one) are handed to the problem where they lie; others
+    /// are first gathered into the batch buffer.
     fn evaluate_rows<P: Problem + ?Sized>(
         &mut self,
         problem: &P,
         rows: &[usize],
     ) -> Result<(), Error> {
         let (d, m, k) = (self.dim, self.m, rows.len());
-        for (slot, &i) in rows.iter().enumerate() {
-            self.batch_x[slot * d..(slot + 1) * d].copy_from_slice(&self.trial[i * d..(i + 1) * d]);
+        let first = rows.first().copied().unwrap_or(0);
+        let consecutive = rows.iter().enumerate().all(|(slot, &i)| i == first + slot);
+        if !consecutive {
+            for (slot, &i) in rows.iter().enumerate() {
+                self.batch_x[slot * d..(slot + 1) * d]
+                    .copy_from_slice(&self.trial[i * d..(i + 1) * d]);
+            }
         }
-        problem.evaluate_batch(
-            &self.batch_x[..k * d],
-            &mut self.batch_f[..k],
-            &mut self.batch_g[..k * m],
-        );
+        let points: &[f64] = if consecutive {
+            &self.trial[first * d..(first + k) * d]
+        } else {
+            &self.batch_x[..k * d]
+        };
+        problem.evaluate_batch(points, &mut self.batch_f[..k], &mut self.batch_g[..k * m]);
         self.evaluations += k;
         for (slot, &i) in rows.iter().enumerate() {
             let g = &self.batch_g[slot * m..(slot + 1) * m];
-            let (f, v) = check_values(
-                &self.batch_x[slot * d..(slot + 1) * d],
-                self.batch_f[slot],
-                g,
-            )?;
+            let (f, v) = check_values(&points[slot * d..(slot + 1) * d], self.batch_f[slot], g)?;
             self.trial_objective[i] = f;
             self.trial_violation[i] = v;
             self.trial_constraints[i * m..(i + 1) * m].copy_from_slice(g);
@@ -666,23 +670,33 @@ impl Population {
     /// keeping the others in order (L-SHADE's population size reduction). Buffers keep their
     /// capacity, so nothing is allocated or freed; the population cannot grow back. `n` is
     /// clamped to `1..=population()`.
+    ///
+    /// The members removed are those that removing the worst one at a time would remove (the
+    /// worst first, of equals the lowest index first): they are found by one sort of the
+    /// indices and removed in one pass over each buffer.
     pub fn retain_best(&mut self, n: usize) {
         let n = n.clamp(1, self.np);
-        let (d, m) = (self.dim, self.m);
-        while self.np > n {
-            let mut worst = 0;
-            for j in 1..self.np {
-                if deb_better(
-                    self.best_objectives[worst],
-                    self.best_violations[worst],
-                    self.best_objectives[j],
-                    self.best_violations[j],
-                ) {
-                    worst = j;
+        let (d, m, np) = (self.dim, self.m, self.np);
+        if n < np {
+            let mut order = core::mem::take(&mut self.pending);
+            order.clear();
+            order.extend(0..np);
+            let (f, v) = (&self.best_objectives, &self.best_violations);
+            // Worst first; of equals, the lower index first (a total order, so the first
+            // `np - n` are one set, found without sorting the rest).
+            order.select_nth_unstable_by(np - n - 1, |&a, &b| {
+                if deb_better(f[b], v[b], f[a], v[a]) {
+                    core::cmp::Ordering::Less
+                } else if deb_better(f[a], v[a], f[b], v[b]) {
+                    core::cmp::Ordering::Greater
+                } else {
+                    a.cmp(&b)
                 }
-            }
-            let np = self.np;
-            for (v, w) in [
+            });
+            let removed = &mut order[..np - n];
+            removed.sort_unstable();
+            let removed = &order[..np - n];
+            for (buffer, w) in [
                 (&mut self.positions, d),
                 (&mut self.velocities, d),
                 (&mut self.best_positions, d),
@@ -698,16 +712,32 @@ impl Population {
                 (&mut self.best_constraints, m),
                 (&mut self.trial_constraints, m),
             ] {
-                v.copy_within((worst + 1) * w..np * w, worst * w);
-                v.truncate((np - 1) * w);
+                compact(buffer, w, np, removed);
             }
-            self.improved.copy_within(worst + 1..np, worst);
-            self.improved.truncate(np - 1);
-            self.np -= 1;
+            compact(&mut self.improved, 1, np, removed);
+            order.clear();
+            self.pending = order;
+            self.np = n;
         }
         self.best = 0;
         self.rescan_global_best();
     }
+}
+
+/// Removes rows `removed` (increasing) of width `w` from the first `np` rows of `buffer`,
+/// keeping the others in order, and truncates it.
+fn compact<T: Copy>(buffer: &mut Vec<T>, w: usize, np: usize, removed: &[usize]) {
+    let mut write = 0;
+    let mut start = 0;
+    for &r in removed.iter().chain(core::iter::once(&np)) {
+        let run = r - start;
+        if write != start {
+            buffer.copy_within(start * w..r * w, write * w);
+        }
+        write += run;
+        start = r + 1;
+    }
+    buffer.truncate(write * w);
 }
 
 /// Checks user start points against the box; returns how many there are.

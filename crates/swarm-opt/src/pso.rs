@@ -137,21 +137,42 @@ pub fn move_particle<R: Rng + ?Sized>(
     boundary: BoundaryHandling,
 ) {
     let d = row.dimension;
-    let own = &row.personal_bests[row.index * d..(row.index + 1) * d];
-    let global = &row.personal_bests[row.best * d..(row.best + 1) * d];
+    let own = &row.personal_bests[row.index * d..][..d];
+    let global = &row.personal_bests[row.best * d..][..d];
+    let (bounds, position, velocity) = (&row.bounds[..d], &row.position[..d], &row.velocity[..d]);
+    let (trial, trial_velocity) = (&mut row.trial[..d], &mut row.trial_velocity[..d]);
+    let &PsoSettings {
+        chi,
+        c1,
+        c2,
+        velocity_clamp,
+    } = k;
     for j in 0..d {
-        let (lo, hi) = row.bounds[j];
-        let x = row.position[j];
-        let v = row.velocity[j];
-        let p = own[j];
-        let pg = global[j];
+        let (lo, hi) = bounds[j];
+        let x = position[j];
         let r1: f64 = rng.random();
         let r2: f64 = rng.random();
-        let vmax = k.velocity_clamp * (hi - lo);
-        let v = (k.chi * (v + k.c1 * r1 * (p - x) + k.c2 * r2 * (pg - x))).clamp(-vmax, vmax);
-        let (x, rule) = boundary.apply(x + v, lo, hi, rng);
-        row.trial[j] = x;
-        row.trial_velocity[j] = rule.of(v);
+        let vmax = velocity_clamp * (hi - lo);
+        let v = chi * (velocity[j] + c1 * r1 * (own[j] - x) + c2 * r2 * (global[j] - x));
+        // `clamp(-vmax, vmax)` without its assertion (a frozen variable with no clamp gives
+        // vmax = ∞ · 0 = NaN: the velocity is then left as it is; the boundary rule fixes x).
+        let v = if v < -vmax {
+            -vmax
+        } else if v > vmax {
+            vmax
+        } else {
+            v
+        };
+        let moved = x + v;
+        // Inside the box (the common case) the boundary rule keeps both and draws nothing.
+        if moved >= lo && moved <= hi {
+            trial[j] = moved;
+            trial_velocity[j] = v;
+        } else {
+            let (x, rule) = boundary.apply(moved, lo, hi, rng);
+            trial[j] = x;
+            trial_velocity[j] = rule.of(v);
+        }
     }
 }
 
