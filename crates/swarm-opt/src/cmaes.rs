@@ -982,17 +982,30 @@ pub(crate) fn untransform(u: f64) -> f64 {
 /// (1968); R. S. Martin, C. Reinsch, J. H. Wilkinson, Numer. Math. 11, 181–195 (1968)), the
 /// method of Hansen's reference C implementation of CMA-ES (`cmaes.c`). About `9 n³` flops
 /// against the `O(10) · 6 n³` of cyclic Jacobi sweeps. No allocation.
+///
+/// Both procedures work on the transpose of `v` (element `(i, j)` of the procedures is stored at
+/// `j n + i`), so that their O(n³) inner loops, which run down a column, read contiguous memory
+/// (and the QL rotations vectorise); the result is transposed back at the end. The input is
+/// read from its upper triangle (the lower one of the transpose): `v` must be exactly
+/// symmetric, as the covariance matrix is. The arithmetic, element by element and in order, is
+/// the procedures' own.
 pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     if n == 0 {
         return;
     }
     tridiagonalise(n, v, d, e);
     tridiagonal_ql(n, v, d, e);
+    for i in 0..n {
+        for j in i + 1..n {
+            v.swap(i * n + j, j * n + i);
+        }
+    }
 }
 
 /// `tred2`: `v = Q`, `d` the diagonal and `e[1..]` the sub-diagonal of `Qᵀ A Q`.
 fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
-    let at = |i: usize, j: usize| i * n + j;
+    // Transposed storage (see `symmetric_eigen`).
+    let at = |i: usize, j: usize| j * n + i;
     for j in 0..n {
         d[j] = v[at(n - 1, j)];
     }
@@ -1023,10 +1036,12 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
             for j in 0..i {
                 let f = d[j];
                 v[at(j, i)] = f;
-                let mut g = e[j] + v[at(j, j)] * f;
-                for k in j + 1..i {
-                    g += v[at(k, j)] * d[k];
-                    e[k] += v[at(k, j)] * f;
+                // Column j, rows 0..i: `v[at(k, j)]` for k < i.
+                let col = &v[j * n..j * n + i];
+                let mut g = e[j] + col[j] * f;
+                for ((vk, dk), ek) in col[j + 1..].iter().zip(&d[j + 1..i]).zip(&mut e[j + 1..i]) {
+                    g += vk * dk;
+                    *ek += vk * f;
                 }
                 e[j] = g;
             }
@@ -1041,8 +1056,9 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
             }
             for j in 0..i {
                 let (f, g) = (d[j], e[j]);
-                for k in j..i {
-                    v[at(k, j)] -= f * e[k] + g * d[k];
+                let col = &mut v[j * n..j * n + i];
+                for ((vk, ek), dk) in col[j..].iter_mut().zip(&e[j..i]).zip(&d[j..i]) {
+                    *vk -= f * ek + g * dk;
                 }
                 d[j] = v[at(i - 1, j)];
                 v[at(i, j)] = 0.0;
@@ -1059,13 +1075,17 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
             for k in 0..=i {
                 d[k] = v[at(k, i + 1)] / h;
             }
+            // Columns j ≤ i and i + 1, rows 0..=i.
+            let (head, tail) = v.split_at_mut((i + 1) * n);
+            let next = &tail[..=i];
             for j in 0..=i {
+                let col = &mut head[j * n..=j * n + i];
                 let mut g = 0.0;
-                for k in 0..=i {
-                    g += v[at(k, i + 1)] * v[at(k, j)];
+                for (a, b) in next.iter().zip(col.iter()) {
+                    g += a * b;
                 }
-                for k in 0..=i {
-                    v[at(k, j)] -= g * d[k];
+                for (vk, dk) in col.iter_mut().zip(&d[..=i]) {
+                    *vk -= g * dk;
                 }
             }
         }
@@ -1086,7 +1106,6 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
 fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     /// At most this many QL iterations per eigenvalue (about 1.5 are typical); a guard only.
     const MAX_ITERATIONS: usize = 60;
-    let at = |i: usize, j: usize| i * n + j;
     for i in 1..n {
         e[i - 1] = e[i];
     }
@@ -1136,10 +1155,14 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
                     c = p / r;
                     p = c * d[i] - s * g;
                     d[i + 1] = h + s * (c * g + s * d[i]);
-                    for k in 0..n {
-                        let (vi, vi1) = (v[at(k, i)], v[at(k, i + 1)]);
-                        v[at(k, i + 1)] = s * vi + c * vi1;
-                        v[at(k, i)] = c * vi - s * vi1;
+                    // Columns i and i + 1 of the procedure's matrix: rows of the transposed
+                    // storage.
+                    let (head, tail) = v.split_at_mut((i + 1) * n);
+                    let (col_i, col_i1) = (&mut head[i * n..], &mut tail[..n]);
+                    for (a, b) in col_i.iter_mut().zip(col_i1.iter_mut()) {
+                        let (vi, vi1) = (*a, *b);
+                        *b = s * vi + c * vi1;
+                        *a = c * vi - s * vi1;
                     }
                 }
                 p = -s * s2 * c3 * el1 * e[l] / dl1;
