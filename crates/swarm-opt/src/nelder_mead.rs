@@ -226,6 +226,8 @@ impl NelderMead {
             constraints: vec![0.0; (d + 1) * m],
             order: (0..=d).collect(),
             centroid: vec![0.0; d],
+            sum: vec![0.0; d],
+            sum_age: 0,
             reflected: Trial::new(d, m),
             trial: Trial::new(d, m),
             anchor: Trial::new(d, m),
@@ -388,6 +390,12 @@ pub struct Simplex {
     /// Vertex indices from best to worst (after a sort).
     order: Vec<usize>,
     centroid: Vec<f64>,
+    /// Σ of all d + 1 vertices, updated as vertices are replaced (the centroid of all but the
+    /// worst is `(sum − worst) / d`: O(d) per iteration) and summed afresh after a shrink, at
+    /// a restart and every d + 1 iterations (so rounding cannot accumulate).
+    sum: Vec<f64>,
+    /// Iterations since `sum` was last summed afresh.
+    sum_age: usize,
     reflected: Trial,
     trial: Trial,
     anchor: Trial,
@@ -434,22 +442,36 @@ impl Simplex {
         }
     }
 
-    /// Whether the (sorted) simplex has collapsed or its values agree.
+    /// Whether the (sorted) simplex has collapsed or its values agree: the largest coordinate
+    /// distance to the best vertex is below [`X_TOLERANCE`] (searched only until one distance
+    /// is not: O(1) for a simplex that has not collapsed), or the values agree.
     fn collapsed(&self) -> bool {
         let d = self.dim;
         let (lo, hi) = (self.order[0], self.order[d]);
         let (f_lo, f_hi) = (self.values[lo], self.values[hi]);
+        if f_hi.is_finite() && f_hi - f_lo <= F_TOLERANCE * f_lo.abs() {
+            return true;
+        }
         let best = &self.points[lo * d..(lo + 1) * d];
-        let size = self.order[1..]
-            .iter()
-            .flat_map(|&v| {
-                self.points[v * d..(v + 1) * d]
-                    .iter()
-                    .zip(best)
-                    .map(|(a, b)| (a - b).abs())
-            })
-            .fold(0.0, f64::max);
-        size < X_TOLERANCE || (f_hi.is_finite() && f_hi - f_lo <= F_TOLERANCE * f_lo.abs())
+        // (A NaN distance counts as small, as it did in the maximum this replaces.)
+        !self.order[1..].iter().any(|&v| {
+            self.points[v * d..(v + 1) * d]
+                .iter()
+                .zip(best)
+                .any(|(a, b)| (a - b).abs() >= X_TOLERANCE)
+        })
+    }
+
+    /// Sums the vertices afresh into `sum`.
+    fn recompute_sum(&mut self) {
+        let d = self.dim;
+        self.sum.fill(0.0);
+        for vertex in self.points.chunks_exact(d) {
+            for (s, x) in self.sum.iter_mut().zip(vertex) {
+                *s += x;
+            }
+        }
+        self.sum_age = 0;
     }
 
     /// Copies `t` into vertex `v`.
@@ -460,7 +482,11 @@ impl Simplex {
             Which::Trial => &self.trial,
             Which::Anchor => &self.anchor,
         };
-        self.points[v * d..(v + 1) * d].copy_from_slice(&t.x);
+        let vertex = &mut self.points[v * d..(v + 1) * d];
+        for ((s, old), new) in self.sum.iter_mut().zip(vertex.iter()).zip(&t.x) {
+            *s += new - old;
+        }
+        vertex.copy_from_slice(&t.x);
         self.constraints[v * m..(v + 1) * m].copy_from_slice(&t.g);
         self.values[v] = t.value;
         self.objectives[v] = t.objective;
@@ -509,14 +535,17 @@ impl Simplex {
     /// One Nelder–Mead iteration on the sorted simplex.
     fn iterate<P: Problem + ?Sized>(&mut self, problem: &P) -> Result<(), Error> {
         let d = self.dim;
-        self.centroid.fill(0.0);
-        for r in 0..d {
-            let v = self.order[r];
-            for k in 0..d {
-                self.centroid[k] += self.points[v * d + k] / d as f64;
-            }
+        if self.sum_age > d {
+            self.recompute_sum();
         }
+        self.sum_age += 1;
         let (best, second_worst, worst) = (self.order[0], self.order[d - 1], self.order[d]);
+        // The centroid of all vertices but the worst, from the running sum: O(d).
+        let n = d as f64;
+        let w = &self.points[worst * d..(worst + 1) * d];
+        for ((c, s), x) in self.centroid.iter_mut().zip(&self.sum).zip(w) {
+            *c = (s - x) / n;
+        }
         let fr = self.propose(problem, None, worst, -REFLECTION, Which::Reflected)?;
         self.spent += 1;
         if fr < self.values[best] {
@@ -549,6 +578,7 @@ impl Simplex {
                     self.store(v, Which::Trial);
                     self.spent += 1;
                 }
+                self.recompute_sum();
             }
         }
         Ok(())
@@ -614,6 +644,7 @@ impl Simplex {
             }
             self.store(i, Which::Trial);
         }
+        self.recompute_sum();
         self.run_budget = budget.saturating_sub(2 * d);
         self.spent = 0;
         Ok(())
