@@ -6,8 +6,9 @@
 //! Table 1 (default parameters). One [`Algorithm::step`] is one generation:
 //!
 //! * **sampling**, eqs. (38)–(40): `z_k ~ N(0, I)`, `y_k = B D z_k ~ N(0, C)`,
-//!   `x_k = m + σ y_k`, `k = 1..λ` (standard normals by the Box–Muller transform, drawn serially
-//!   from the runner's generator, so a [`Parallel`](crate::Parallel) batch gives the same bits);
+//!   `x_k = m + σ y_k`, `k = 1..λ` (standard normals by the ziggurat method of Marsaglia and
+//!   Tsang, drawn serially from the runner's generator, so a [`Parallel`](crate::Parallel)
+//!   batch gives the same bits; `B D` is kept as a matrix between decompositions);
 //! * **selection and recombination**, eqs. (41)–(42): the λ points are ranked (below),
 //!   `⟨y⟩_w = Σ_{i≤μ} w_i y_{i:λ}`, `m ← m + c_m σ ⟨y⟩_w` with `c_m = 1` (eq. 54);
 //! * **step-size control** (cumulative step-size adaptation), eqs. (43)–(44):
@@ -34,9 +35,11 @@
 //!   [`CmaEs::with_active`]`(false)` the classic positive log weights (`w_i = 0` for `i > μ`).
 //! * **eigendecomposition** `C = B D² Bᵀ` by Householder tridiagonalisation and the implicit QL
 //!   iteration (EISPACK's `tred2`/`tql2`, as in Hansen's reference `cmaes.c`; written here, into
-//!   buffers allocated by `init`: no allocation per generation), lazily, every
-//!   `⌈1/(10 n (c_1 + c_μ))⌉` generations as the tutorial suggests (section B.2); eigenvalues
-//!   below `1e-20 · max` are raised to it.
+//!   buffers allocated by `init`: no allocation per generation), lazily: by default
+//!   ([`EigenSchedule::Lazy`]) once more than `0.5 n λ (c_1 + c_μ)⁻¹ / n²` evaluations have
+//!   passed, the rule of Hansen's `purecma.py` and pycma; or every `⌈1/(10 n (c_1 + c_μ))⌉`
+//!   generations as the tutorial suggests (section B.2, [`EigenSchedule::Tutorial`], every
+//!   generation at n = 30); eigenvalues below `1e-20 · max` are raised to it.
 //!
 //! **Coordinates and bounds.** The strategy runs in normalised coordinates: variable `j` is
 //! `x_j = centre_j + width_j · T(v_j)`, so `σ` is a fraction of each variable's range (initial
@@ -117,6 +120,42 @@ pub enum CmaStop {
     NonFinite,
 }
 
+/// When CMA-ES recomputes the eigendecomposition `C = B D² Bᵀ` (an O(n³) step; between two
+/// decompositions the samples are drawn with the last `B` and `D` while `C` keeps learning).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum EigenSchedule {
+    /// The tutorial's rule (Hansen 2016, section B.2): every `max(1, ⌈1/(10 n (c_1 + c_μ))⌉)`
+    /// generations — every generation for the default λ up to n ≈ 60 (serde `"tutorial"`).
+    Tutorial,
+    /// The lazy rule of Hansen's `purecma.py` (`CMAESParameters.lazy_gap_evals`, "chosen
+    /// such that eig takes 2 times the time of tell in ≥ 20-D"), as pycma's: once more than
+    /// `0.5 n λ (c_1 + c_μ)⁻¹ / n²` evaluations have passed since the last decomposition
+    /// (every 3 generations at n = 30, λ = 14; every 2 at n = 10, λ = 10). The default
+    /// (serde `"lazy"`).
+    #[default]
+    Lazy,
+}
+
+impl EigenSchedule {
+    /// Generations between two decompositions for `n` variables, population `lambda` and the
+    /// learning rates `c1 + c_mu`.
+    fn interval(self, n: usize, lambda: usize, c1_plus_c_mu: f64) -> usize {
+        let nf = n as f64;
+        match self {
+            Self::Tutorial => (1.0 / (10.0 * nf * c1_plus_c_mu)).ceil().max(1.0) as usize,
+            Self::Lazy => {
+                // The first whole number of generations whose λ-sample evaluations exceed
+                // the gap.
+                let gap = 0.5 * nf * lambda as f64 / c1_plus_c_mu / (nf * nf);
+                (gap / lambda as f64).floor() as usize + 1
+            }
+        }
+    }
+}
+
 validated_settings! {
     /// CMA-ES with IPOP restarts (see the [module docs](self)). Defaults: the tutorial's λ,
     /// active weights, initial σ 0.3 of each range, at most 9 restarts (λ up to 512 times the
@@ -142,12 +181,14 @@ validated_settings! {
         sigma: f64,
         restarts: usize,
         active: bool,
+        eigen_schedule: EigenSchedule,
     }
     |r| {
         let a = CmaEs::default()
             .with_sigma(r.sigma)?
             .with_restarts(r.restarts)
-            .with_active(r.active);
+            .with_active(r.active)
+            .with_eigen_schedule(r.eigen_schedule);
         match r.population {
             Some(p) => a.with_population(p),
             None => Ok(a),
@@ -170,6 +211,7 @@ impl CmaEs {
         sigma: 0.3,
         restarts: 9,
         active: true,
+        eigen_schedule: EigenSchedule::Lazy,
     };
 
     /// The initial population λ (≥ 2; the tutorial's `4 + ⌊3 ln n⌋` unless set). IPOP doubles
@@ -214,6 +256,20 @@ impl CmaEs {
         self.active = active;
         self
     }
+    /// When the eigendecomposition of C is recomputed ([`EigenSchedule::Lazy`], the default,
+    /// or the tutorial's rule).
+    ///
+    /// ```
+    /// use swarm_opt::{CmaEs, cmaes::EigenSchedule};
+    /// let a = CmaEs::default().with_eigen_schedule(EigenSchedule::Tutorial);
+    /// assert_eq!(a.eigen_schedule(), EigenSchedule::Tutorial);
+    /// assert_eq!(CmaEs::default().eigen_schedule(), EigenSchedule::Lazy);
+    /// ```
+    #[must_use]
+    pub fn with_eigen_schedule(mut self, schedule: EigenSchedule) -> Self {
+        self.eigen_schedule = schedule;
+        self
+    }
     /// The initial population λ, `None` for the tutorial's default `4 + ⌊3 ln n⌋`.
     #[must_use]
     pub fn population(&self) -> Option<usize> {
@@ -233,6 +289,11 @@ impl CmaEs {
     #[must_use]
     pub fn active(&self) -> bool {
         self.active
+    }
+    /// When the eigendecomposition is recomputed.
+    #[must_use]
+    pub fn eigen_schedule(&self) -> EigenSchedule {
+        self.eigen_schedule
     }
 
     /// The tutorial's default λ for `n` variables, `4 + ⌊3 ln n⌋` (eq. 48).
@@ -357,7 +418,13 @@ struct Params {
 impl Params {
     /// The parameters for `n` variables and population `lambda`; writes the weights (eq. 53, or
     /// the positive ones only) into `weights[..lambda]`.
-    fn new(n: usize, lambda: usize, active: bool, weights: &mut [f64]) -> Self {
+    fn new(
+        n: usize,
+        lambda: usize,
+        active: bool,
+        schedule: EigenSchedule,
+        weights: &mut [f64],
+    ) -> Self {
         let nf = n as f64;
         let mu = lambda / 2;
         let w = &mut weights[..lambda];
@@ -398,7 +465,7 @@ impl Params {
         }
         let weight_sum = w.iter().sum();
         let chi_n = nf.sqrt() * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
-        let eigen_interval = (1.0 / (10.0 * nf * (c1 + c_mu))).ceil().max(1.0) as usize;
+        let eigen_interval = schedule.interval(n, lambda, c1 + c_mu);
         Self {
             lambda,
             mu,
@@ -432,6 +499,7 @@ pub struct CmaState {
     centre: Vec<f64>,
     width: Vec<f64>,
     active: bool,
+    schedule: EigenSchedule,
     sigma0: f64,
     p: Params,
     weights: Vec<f64>,
@@ -445,6 +513,11 @@ pub struct CmaState {
     b: Vec<f64>,
     /// Square roots of C's eigenvalues.
     d: Vec<f64>,
+    /// The standard normal sampler's tables.
+    ziggurat: Ziggurat,
+    /// `(B D)ᵀ`, row-major (row j is column j of `B D`), refreshed with `B` and `D`: the
+    /// sampling's `y = B D z` as a sum of columns, each a contiguous axpy.
+    bd_t: Vec<f64>,
     work: Vec<f64>,
     /// Standard normal samples, λ × n.
     z: Vec<f64>,
@@ -480,7 +553,7 @@ impl CmaState {
         let m = problem.num_constraints();
         let lambda = a.population.unwrap_or_else(|| CmaEs::default_population(n));
         let mut weights = vec![0.0; lambda];
-        let p = Params::new(n, lambda, a.active, &mut weights);
+        let p = Params::new(n, lambda, a.active, a.eigen_schedule, &mut weights);
         let mut s = Self {
             n,
             m,
@@ -491,6 +564,7 @@ impl CmaState {
                 .collect(),
             width: problem.bounds().iter().map(|&(lo, hi)| hi - lo).collect(),
             active: a.active,
+            schedule: a.eigen_schedule,
             sigma0: a.sigma,
             p,
             weights,
@@ -500,6 +574,8 @@ impl CmaState {
             p_c: vec![0.0; n],
             cov: vec![0.0; n * n],
             b: vec![0.0; n * n],
+            bd_t: vec![0.0; n * n],
+            ziggurat: Ziggurat::new(),
             d: vec![1.0; n],
             work: vec![0.0; (n * n).max(2 * n)],
             z: vec![0.0; lambda * n],
@@ -541,6 +617,7 @@ impl CmaState {
             self.b[i * n + i] = 1.0;
         }
         self.d.fill(1.0);
+        self.refresh_bd();
         self.p_sigma.fill(0.0);
         self.p_c.fill(0.0);
         self.history_len = 0;
@@ -564,10 +641,19 @@ impl CmaState {
     }
 
     /// Coordinate `j` of genotype value `v` in the problem's units.
+    #[inline]
     fn phenotype(&self, j: usize, v: f64) -> f64 {
         let half = 0.5 * self.width[j];
-        (self.centre[j] + self.width[j] * transform(v))
-            .clamp(self.centre[j] - half, self.centre[j] + half)
+        let (lo, hi) = (self.centre[j] - half, self.centre[j] + half);
+        let x = self.centre[j] + self.width[j] * transform(v);
+        // `clamp(lo, hi)` (lo ≤ hi always) without its assertion.
+        if x < lo {
+            lo
+        } else if x > hi {
+            hi
+        } else {
+            x
+        }
     }
 
     fn offer_best(&mut self, k: usize, f: f64, v: f64) {
@@ -583,17 +669,17 @@ impl CmaState {
     /// Eqs. (38)–(40): λ samples, serially.
     fn sample<R: Rng + ?Sized>(&mut self, rng: &mut R) {
         let (n, lambda) = (self.n, self.p.lambda);
-        fill_standard_normal(rng, &mut self.z[..lambda * n]);
+        for z in &mut self.z[..lambda * n] {
+            *z = self.ziggurat.sample(rng);
+        }
         for k in 0..lambda {
             let z = &self.z[k * n..(k + 1) * n];
             let y = &mut self.y[k * n..(k + 1) * n];
-            for (i, yi) in y.iter_mut().enumerate() {
-                let row = &self.b[i * n..(i + 1) * n];
-                *yi = row
-                    .iter()
-                    .zip(self.d.iter().zip(z))
-                    .map(|(b, (d, z))| b * d * z)
-                    .sum();
+            // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`),
+            // one column of B D at a time.
+            y.fill(-0.0);
+            for (&zj, column) in z.iter().zip(self.bd_t.chunks_exact(n)) {
+                axpy(y, zj, column);
             }
             for j in 0..n {
                 let v = self.mean[j] + self.sigma * self.y[k * n + j];
@@ -699,11 +785,7 @@ impl CmaState {
             let a = p.c_mu * w_circ;
             let y = &self.y[k * n..(k + 1) * n];
             for i in 0..n {
-                let ayi = a * y[i];
-                let row = &mut self.cov[i * n + i..(i + 1) * n];
-                for (c, yj) in row.iter_mut().zip(&y[i..]) {
-                    *c += ayi * yj;
-                }
+                axpy(&mut self.cov[i * n + i..(i + 1) * n], a * y[i], &y[i..]);
             }
         }
         for i in 0..n {
@@ -727,6 +809,17 @@ impl CmaState {
         let floor = (max * 1e-20).max(f64::MIN_POSITIVE);
         for (d, &l) in self.d.iter_mut().zip(eigenvalues.iter()) {
             *d = l.max(floor).sqrt();
+        }
+        self.refresh_bd();
+    }
+
+    /// `bd_t = (B D)ᵀ` from `B` and `D`.
+    fn refresh_bd(&mut self) {
+        let n = self.n;
+        for (j, column) in self.bd_t.chunks_exact_mut(n).enumerate() {
+            for (i, c) in column.iter_mut().enumerate() {
+                *c = self.b[i * n + j] * self.d[j];
+            }
         }
     }
 
@@ -794,7 +887,7 @@ impl CmaState {
             self.vs.resize(lambda, 0.0);
             self.order.resize(lambda, 0);
         }
-        self.p = Params::new(n, lambda, self.active, &mut self.weights);
+        self.p = Params::new(n, lambda, self.active, self.schedule, &mut self.weights);
         for v in &mut self.mean {
             *v = rng.random::<f64>() - 0.5;
         }
@@ -909,8 +1002,101 @@ fn range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     })
 }
 
+/// `y_i += x_i · a` (in that order of operands: the products are those of the loops this
+/// replaces), over `min(len)` elements; separate borrows, so the loop vectorises.
+#[inline]
+fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += xi * a;
+    }
+}
+
+/// Standard normal variates by the ziggurat method: G. Marsaglia, W. W. Tsang, "The ziggurat
+/// method for generating random variables", J. Stat. Softw. 5(8), 2000,
+/// doi:10.18637/jss.v005.i08, with 128 layers in J. A. Doornik's form ("An improved ziggurat
+/// method to generate normal random samples", 2005: the layer index and the uniform from
+/// disjoint bits of one 64-bit draw). About 99 % of the samples cost one draw, a multiply and a
+/// comparison (no logarithm or sine, unlike Box–Muller); the others fall in a wedge (two
+/// exponentials and one more draw) or the tail beyond [`ZIGGURAT_R`] (Marsaglia's tail method).
+/// Exact: the layers have equal areas, so the samples follow N(0, 1) up to floating-point
+/// resolution.
+#[derive(Debug, Clone)]
+struct Ziggurat {
+    /// Layer edges: `x[0] = V / f(R)` (the base layer's width, tail included), `x[1] = R`,
+    /// decreasing to `x[128] = 0`; `f(x) = exp(−x²/2)`.
+    x: [f64; ZIGGURAT_LAYERS + 1],
+    /// `x[i + 1] / x[i]`: below it a sample is inside layer i's inner rectangle.
+    ratio: [f64; ZIGGURAT_LAYERS],
+}
+
+/// Number of layers.
+const ZIGGURAT_LAYERS: usize = 128;
+/// Where the tail starts, for 128 layers (Marsaglia & Tsang).
+const ZIGGURAT_R: f64 = 3.442_619_855_899;
+/// The area of each layer, for 128 layers (Marsaglia & Tsang).
+const ZIGGURAT_V: f64 = 9.912_563_035_262_17e-3;
+
+impl Ziggurat {
+    fn new() -> Self {
+        let f = |x: f64| (-0.5 * x * x).exp();
+        let mut x = [0.0; ZIGGURAT_LAYERS + 1];
+        x[0] = ZIGGURAT_V / f(ZIGGURAT_R);
+        x[1] = ZIGGURAT_R;
+        for i in 2..ZIGGURAT_LAYERS {
+            x[i] = (-2.0 * (ZIGGURAT_V / x[i - 1] + f(x[i - 1])).ln()).sqrt();
+        }
+        x[ZIGGURAT_LAYERS] = 0.0;
+        let mut ratio = [0.0; ZIGGURAT_LAYERS];
+        for (i, r) in ratio.iter_mut().enumerate() {
+            *r = x[i + 1] / x[i];
+        }
+        Self { x, ratio }
+    }
+
+    /// One standard normal variate.
+    #[inline]
+    fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
+        const SCALE: f64 = 1.0 / (1u64 << 53) as f64;
+        loop {
+            let bits = rng.next_u64();
+            let i = (bits & 0x7f) as usize; // the low 7 bits: the layer
+            let u = 2.0 * ((bits >> 11) as f64 * SCALE) - 1.0; // the high 53: uniform in [−1, 1)
+            let x = u * self.x[i];
+            if u.abs() < self.ratio[i] {
+                return x;
+            }
+            if i == 0 {
+                return ziggurat_tail(rng, u < 0.0);
+            }
+            // The wedge between f(x[i]) and f(x[i + 1]): accept below f(x).
+            let f0 = (-0.5 * (self.x[i] * self.x[i] - x * x)).exp();
+            let f1 = (-0.5 * (self.x[i + 1] * self.x[i + 1] - x * x)).exp();
+            if f1 + (f0 - f1) * rng.random::<f64>() < 1.0 {
+                return x;
+            }
+        }
+    }
+}
+
+/// A normal variate beyond ±[`ZIGGURAT_R`] (Marsaglia's method for the tail).
+#[cold]
+fn ziggurat_tail<R: Rng + ?Sized>(rng: &mut R, negative: bool) -> f64 {
+    loop {
+        let x = (1.0 - rng.random::<f64>()).ln() / ZIGGURAT_R; // ≤ 0
+        let y = (1.0 - rng.random::<f64>()).ln();
+        if -2.0 * y >= x * x {
+            return if negative {
+                x - ZIGGURAT_R
+            } else {
+                ZIGGURAT_R - x
+            };
+        }
+    }
+}
+
 /// Fills `out` with standard normal numbers by the Box–Muller transform (two per pair of
-/// uniforms; an odd tail discards the second).
+/// uniforms; an odd tail discards the second). The suite's rotations are drawn with it; CMA-ES
+/// samples with [`Ziggurat`].
 pub(crate) fn fill_standard_normal<R: Rng + ?Sized>(rng: &mut R, out: &mut [f64]) {
     for pair in out.chunks_mut(2) {
         let u1 = 1.0 - rng.random::<f64>(); // (0, 1]
@@ -937,6 +1123,10 @@ pub(crate) fn transform(v: f64) -> f64 {
     const A: f64 = BOUND_MARGIN;
     const LB: f64 = -0.5;
     const UB: f64 = 0.5;
+    // The identity part first (the common case; the same value as the steps below give).
+    if (LB + A..UB - A).contains(&v) {
+        return v;
+    }
     let mut v = v;
     if !v.is_finite() {
         return 0.0;
@@ -1275,7 +1465,7 @@ mod tests {
     fn table_1_parameters() {
         // n = 10, λ = 10: μ = 5; the weights of eq. 49 normalised; c_1 = 2 / (11.3² + μ_eff).
         let mut w = vec![0.0; 10];
-        let p = Params::new(10, 10, true, &mut w);
+        let p = Params::new(10, 10, true, EigenSchedule::Tutorial, &mut w);
         assert_eq!((p.lambda, p.mu), (10, 5));
         assert_relative_eq!(w[..5].iter().sum::<f64>(), 1.0, epsilon = 1e-15);
         assert!(w[5..].iter().all(|&v| v < 0.0));
@@ -1283,11 +1473,82 @@ mod tests {
         // (Σ w')² / Σ w'² of ln 5.5 − ln i, i = 1..5, computed independently (python)
         assert_relative_eq!(p.mu_eff, 3.167_299_281_410_702_6, epsilon = 1e-13);
         let mut w2 = vec![0.0; 10];
-        let q = Params::new(10, 10, false, &mut w2);
+        let q = Params::new(10, 10, false, EigenSchedule::Tutorial, &mut w2);
         assert!(w2[5..].iter().all(|&v| v == 0.0));
         assert_relative_eq!(q.weight_sum, 1.0, epsilon = 1e-15);
         // active weights sum to 1 − α⁻ with α⁻ = min(α_μ⁻, α_μeff⁻, α_posdef⁻)
         assert!(p.weight_sum < 1.0);
+    }
+
+    #[test]
+    fn ziggurat_layers_have_equal_areas_and_samples_are_standard_normal() {
+        let z = Ziggurat::new();
+        let f = |x: f64| (-0.5 * x * x).exp();
+        // The table closes: every layer (the top one included) has the area V.
+        for i in 1..ZIGGURAT_LAYERS {
+            let area = z.x[i] * (f(z.x[i + 1]) - f(z.x[i]));
+            assert_relative_eq!(area, ZIGGURAT_V, max_relative = 1e-9);
+        }
+        assert!(z.x[ZIGGURAT_LAYERS - 1] > 0.0);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let n = 400_000;
+        let (mut sum, mut sum2, mut sum4) = (0.0, 0.0, 0.0);
+        // Φ(−3), Φ(−2), Φ(−1), Φ(0), Φ(1), Φ(2.5), Φ(3.5) (tables)
+        let cuts = [-3.0, -2.0, -1.0, 0.0, 1.0, 2.5, 3.5];
+        let cdf = [
+            0.001_349_898,
+            0.022_750_132,
+            0.158_655_254,
+            0.5,
+            0.841_344_746,
+            0.993_790_335,
+            0.999_767_371,
+        ];
+        let mut below = [0usize; 7];
+        for _ in 0..n {
+            let v = z.sample(&mut rng);
+            sum += v;
+            sum2 += v * v;
+            sum4 += v * v * v * v;
+            for (b, &c) in below.iter_mut().zip(&cuts) {
+                *b += usize::from(v < c);
+            }
+        }
+        let nf = f64::from(n);
+        assert!((sum / nf).abs() < 0.01, "mean {}", sum / nf);
+        assert!((sum2 / nf - 1.0).abs() < 0.01, "variance {}", sum2 / nf);
+        assert!(
+            (sum4 / nf - 3.0).abs() < 0.06,
+            "fourth moment {}",
+            sum4 / nf
+        );
+        for ((&b, &p), &c) in below.iter().zip(&cdf).zip(&cuts) {
+            let observed = b as f64 / nf;
+            // five binomial standard deviations
+            let tolerance = 5.0 * (p * (1.0 - p) / nf).sqrt();
+            assert!(
+                (observed - p).abs() < tolerance,
+                "P(z < {c}) = {observed}, not {p}"
+            );
+        }
+    }
+
+    #[test]
+    fn eigen_schedules() {
+        // n = 30, λ = 14: the tutorial's rule decomposes every generation, the lazy one every 3
+        // (gap 0.5 · 14 / (30 (c1 + cμ)) ≈ 37.6 evaluations); n = 10, λ = 10: 1 and 2.
+        for (n, lambda, tutorial, lazy) in [(30, 14, 1, 3), (10, 10, 1, 2)] {
+            let mut w = vec![0.0; lambda];
+            let t = Params::new(n, lambda, true, EigenSchedule::Tutorial, &mut w);
+            let l = Params::new(n, lambda, true, EigenSchedule::Lazy, &mut w);
+            assert_eq!(
+                (t.eigen_interval, l.eigen_interval),
+                (tutorial, lazy),
+                "n {n}"
+            );
+            let gap = 0.5 * n as f64 * lambda as f64 / (l.c1 + l.c_mu) / (n * n) as f64;
+            assert!(((lazy - 1) * lambda) as f64 <= gap && gap < (lazy * lambda) as f64);
+        }
     }
 
     #[test]

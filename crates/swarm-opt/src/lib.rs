@@ -27,7 +27,7 @@ mod state;
 mod wrappers;
 
 pub use algorithm::{Algorithm, AnyAlgorithm, AnyState};
-pub use cmaes::{CmaEs, CmaState, CmaStop};
+pub use cmaes::{CmaEs, CmaState, CmaStop, EigenSchedule};
 pub use de::{De, DeSettings, DeStrategy};
 pub use error::Error;
 pub use handling::{BoundaryHandling, ConstraintHandling};
