@@ -1484,10 +1484,13 @@ mod tests {
     fn ziggurat_layers_have_equal_areas_and_samples_are_standard_normal() {
         let z = Ziggurat::new();
         let f = |x: f64| (-0.5 * x * x).exp();
-        // The table closes: every layer (the top one included) has the area V.
+        // Every layer has the area V, and the table closes: the top layer, whose edge is 0 and
+        // not computed, too (to 1e-8 only: R and V are published to 13 digits, and the
+        // recursion for the edges carries their rounding up to it; it is 1.2e-9 off).
         for i in 1..ZIGGURAT_LAYERS {
             let area = z.x[i] * (f(z.x[i + 1]) - f(z.x[i]));
-            assert_relative_eq!(area, ZIGGURAT_V, max_relative = 1e-9);
+            let tolerance = if i + 1 < ZIGGURAT_LAYERS { 1e-12 } else { 1e-8 };
+            assert_relative_eq!(area, ZIGGURAT_V, max_relative = tolerance);
         }
         assert!(z.x[ZIGGURAT_LAYERS - 1] > 0.0);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);

@@ -672,8 +672,8 @@ impl Population {
     /// clamped to `1..=population()`.
     ///
     /// The members removed are those that removing the worst one at a time would remove (the
-    /// worst first, of equals the lowest index first): they are found by one sort of the
-    /// indices and removed in one pass over each buffer.
+    /// worst first, of equals the lowest index first): they are found by one selection
+    /// (`select_nth_unstable_by`) and removed in one pass over each buffer.
     pub fn retain_best(&mut self, n: usize) {
         let n = n.clamp(1, self.np);
         let (d, m, np) = (self.dim, self.m, self.np);
@@ -816,5 +816,55 @@ impl State for Population {
             widest = widest.max(hi - lo);
         }
         Some(widest)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::benchmarks::Sphere;
+    use rand::SeedableRng;
+
+    /// `retain_best` removes the members that removing the worst one at a time (of equals,
+    /// the first found) removes, with ties and infeasible members, for every target size.
+    #[test]
+    fn retain_best_removes_what_one_at_a_time_removal_removes() {
+        let objectives = [3.0, 1.0, 3.0, 2.0, 5.0, 5.0, 1.0, 0.0, 5.0, 2.0, 4.0, 4.0];
+        let violations = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 2.0, 0.5];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        for n in 0..=objectives.len() + 1 {
+            let mut pop = Population::new(&Sphere::new(2), objectives.len()).unwrap();
+            pop.initialise(&Sphere::new(2), &mut rng, ConstraintHandling::Deb)
+                .unwrap();
+            pop.best_objectives.copy_from_slice(&objectives);
+            pop.best_violations.copy_from_slice(&violations);
+            for (i, x) in pop.best_positions.chunks_exact_mut(2).enumerate() {
+                x[0] = i as f64;
+            }
+            // The reference: remove the worst, one at a time.
+            let mut kept: Vec<usize> = (0..objectives.len()).collect();
+            while kept.len() > n.max(1) {
+                let mut worst = 0;
+                for j in 1..kept.len() {
+                    let (a, b) = (kept[worst], kept[j]);
+                    if deb_better(objectives[a], violations[a], objectives[b], violations[b]) {
+                        worst = j;
+                    }
+                }
+                kept.remove(worst);
+            }
+            pop.retain_best(n);
+            let left: Vec<usize> = (0..pop.population())
+                .map(|i| pop.personal_best(i)[0] as usize)
+                .collect();
+            assert_eq!(left, kept, "n = {n}");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let expected: Vec<f64> = kept.iter().map(|&i| objectives[i]).collect();
+            assert_eq!(
+                bits(pop.personal_best_objectives()),
+                bits(&expected),
+                "n = {n}"
+            );
+        }
     }
 }
