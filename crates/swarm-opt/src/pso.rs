@@ -299,3 +299,31 @@ impl Algorithm for Pso {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Runner;
+    use crate::wrappers::problem_fn;
+
+    /// A frozen variable (equal bounds) under no velocity clamp gives `vmax = ∞ · 0 = NaN`; the
+    /// move once clamped with `f64::clamp(NaN, NaN)`, which panics. Now the velocity is left
+    /// as it is and the boundary rule keeps the variable at its value.
+    #[test]
+    fn frozen_variable_without_velocity_clamp_does_not_panic() {
+        let problem = problem_fn(vec![(-1.0, 1.0), (0.25, 0.25)], |x: &[f64]| {
+            x[0] * x[0] + x[1]
+        })
+        .unwrap();
+        let swarm = PsoSettings::default()
+            .with_velocity_clamp(f64::INFINITY)
+            .unwrap();
+        let report = Runner::new(problem, Pso::default().with_swarm(swarm))
+            .seed(3)
+            .max_generations(20)
+            .run()
+            .unwrap();
+        assert_eq!(report.x[1].to_bits(), 0.25f64.to_bits());
+        assert!(report.objective.is_finite());
+    }
+}
