@@ -73,7 +73,9 @@ pub(crate) struct ConfigArg {
 }
 
 impl ConfigArg {
-    /// The file's configuration, or the paper's without `--config`.
+    /// The file's configuration, or the paper's without `--config`: checked exactly as
+    /// `config --check` checks it (values, the robot's model, the trial runs), so every
+    /// command refuses a bad file before any work ([`crate::config::Config::load`]).
     pub(crate) fn load(&self) -> Result<crate::config::Config, crate::error::CliError> {
         Ok(crate::config::Config::load(self.config.as_deref())?)
     }

@@ -105,6 +105,29 @@ pub(crate) enum ConfigError {
         /// Elements written.
         found: usize,
     },
+    /// The file's robot is physically invalid: its mass matrix M(θ) (eq. 14) is not positive
+    /// definite, or not finite, at a pose of Table III (e.g. zero masses and zero motor
+    /// inertia). Found from the model alone, before any simulation ([`Config::validate`]).
+    #[error(
+        "configuration{}: the mass matrix M(theta) of eq. 14 is not positive definite at \
+         theta = [{:.4}, {:.4}, {:.4}] rad (t = {time} s of Table III); every link mass and the \
+         motor inertia must give the robot inertia",
+        location(Some(fields), *line),
+        theta[0],
+        theta[1],
+        theta[2]
+    )]
+    Model {
+        /// The fields the file writes in `[robot.masses]`, with their values (or, without the
+        /// file's text, `robot.masses`).
+        fields: String,
+        /// 1-based line of the first of them.
+        line: Option<usize>,
+        /// The pose (rad).
+        theta: [f64; 3],
+        /// Its time on the trajectory (s).
+        time: f64,
+    },
     /// The paper's robust PID fails in one of the file's scenarios ([`Config::trial_runs`]):
     /// the robot, simulation or robustness settings make the tracking run fail.
     #[error(
@@ -440,6 +463,31 @@ impl Config {
                 line: line_of(field).or_else(|| related_field(field).and_then(line_of)),
                 reason,
             },
+            ConfigError::Model {
+                fields,
+                line,
+                theta,
+                time,
+            } => {
+                let written = written_values(text, "robot.masses");
+                ConfigError::Model {
+                    fields: if written.is_empty() {
+                        fields
+                    } else {
+                        written
+                            .iter()
+                            .map(|(f, _)| f.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    },
+                    line: written
+                        .first()
+                        .map(|(_, at)| line_of_offset(text, *at))
+                        .or(line),
+                    theta,
+                    time,
+                }
+            }
             ConfigError::Limit { source, .. } => ConfigError::Limit {
                 // A total names its drivers `a x b`: the line of the first written in the file.
                 line: source.name.as_str().split(" x ").find_map(line_of),
@@ -450,20 +498,14 @@ impl Config {
         Ok(config)
     }
 
-    /// Reads and parses a TOML file: a regular file (never a FIFO, device or folder, which could
-    /// block or never end) of at most [`limits::MAX_CONFIG_BYTES`].
-    pub(crate) fn from_file(path: &Path) -> Result<Self, ConfigError> {
-        let text = read_capped(path).map_err(|source| ConfigError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::from_toml_str(&text)
-    }
-
-    /// [`Config::load`], then [`Config::trial_runs`]; a failed run names the fields the file
-    /// writes in `[robot]`, `[simulation]` and `[robustness]`, with the line of the first.
-    /// `config --check` and `reproduce` load their file with it.
-    pub(crate) fn load_with_trial_runs(path: Option<&Path>) -> Result<Self, ConfigError> {
+    /// `--config FILE` of every command (and `config --check FILE`), or the paper's defaults
+    /// without one: the file read (a regular file of at most [`limits::MAX_CONFIG_BYTES`],
+    /// never a FIFO, device or folder, which could block or never end), parsed and validated
+    /// ([`Config::from_toml_str`]), then [`Config::trial_runs`]. So every command refuses,
+    /// before any work and with exit 2, everything `config --check` refuses (issue #14); a
+    /// failed trial run names the fields the file writes in `[robot]`, `[simulation]` and
+    /// `[robustness]`, with the line of the first.
+    pub(crate) fn load(path: Option<&Path>) -> Result<Self, ConfigError> {
         let Some(path) = path else {
             return Ok(Self::default());
         };
@@ -501,11 +543,6 @@ impl Config {
             other => other,
         })?;
         Ok(config)
-    }
-
-    /// `--config FILE`, or the paper's defaults without one.
-    pub(crate) fn load(path: Option<&Path>) -> Result<Self, ConfigError> {
-        path.map_or_else(|| Ok(Self::default()), Self::from_file)
     }
 
     /// The default configuration as a commented TOML document.
@@ -599,7 +636,9 @@ impl Config {
             return Err(rule("robustness.disturbance_end_s", "must be finite"));
         }
         positive("robustness.plant_mass_scale", r.plant_mass_scale)?;
-        self.scenario(ScenarioKind::Robustness)?;
+        // Streamed: validating never samples the reference at the file's rate.
+        self.streamed_scenario(ScenarioKind::Robustness)?;
+        self.check_model()?;
         // The work of `tune` and of `reproduce` with this file.
         self.tune_estimate(tuning.optimizer(), None, None)?
             .check()?;
@@ -607,12 +646,53 @@ impl Config {
         Ok(())
     }
 
+    /// The robot's model, checked without simulating: the mass matrix M(θ) of eq. 14 (with zero
+    /// velocity) is finite and positive definite (a Cholesky factor exists) at 13 poses evenly
+    /// spread over the Table III trajectory. Zero link masses with zero motor inertia make it
+    /// singular: every run would fail at its first step.
+    ///
+    /// # Errors
+    /// [`ConfigError::Model`] at the first pose that fails.
+    fn check_model(&self) -> Result<(), ConfigError> {
+        if self.robot == RobotConfig::default() {
+            return Ok(());
+        }
+        let scenario = Scenario::nominal()
+            .with_geometry(self.robot.geometry)
+            .map_err(value("robot.geometry"))?;
+        let trajectory = scenario.trajectory();
+        let (path, _) = trajectory.clone().into_parts();
+        let duration = path.duration();
+        let dynamics = self.robot.dynamics();
+        for k in 0..=12 {
+            let time = duration * f64::from(k) / 12.0;
+            let Ok(sample) = trajectory.sample(time) else {
+                continue;
+            };
+            let theta = sample.theta;
+            let positive_definite = dynamics
+                .mass_and_bias(&theta, &Vector3::zeros())
+                .is_ok_and(|m| m.mass.iter().all(|x| x.is_finite()) && m.mass.cholesky().is_some());
+            if !positive_definite {
+                return Err(ConfigError::Model {
+                    fields: "robot.masses".into(),
+                    line: None,
+                    theta: theta.into(),
+                    time,
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// The runs a reproduction makes first, tried before any other work: the paper's robust PID
     /// (eq. 32) on this file's nominal and robustness scenarios (Tables IV and VI). A run that
     /// fails (a mass matrix that is not positive definite at the start, e.g. zero masses;
     /// divergence under the file's disturbance or gravity; a singular pose) fails because of the
-    /// file: `config --check` and `reproduce` both call this, so the
-    /// check refuses what the reproduction would.
+    /// file: [`Config::load`] calls this for `config --check` and every command that takes
+    /// `--config`, so the check refuses what any command would. The runs are streamed (no
+    /// memory per tick) and cost two tracking runs at the file's rate (about 0.1 s in release
+    /// at 1 kHz).
     ///
     /// With the paper's robot, simulation and robustness sections these are the paper's runs
     /// (Tables IV and VI, tested in `delta-pid`), which are not repeated.
@@ -623,9 +703,16 @@ impl Config {
         if self.is_paper_robot() {
             return Ok(());
         }
+        let gains = delta_pid::simulation::Controller::RobustPid.gains();
         for kind in [ScenarioKind::Nominal, ScenarioKind::Robustness] {
-            self.scenario(kind)?
-                .run(&delta_pid::simulation::Controller::RobustPid)
+            // Streamed: no memory per tick, whatever the file's rate.
+            let scenario = self.streamed_scenario(kind)?;
+            delta_pid::control::DiscretePid::new(gains, scenario.timing().control_period())
+                .map_err(delta_pid::Error::from)
+                .and_then(|pid| {
+                    scenario
+                        .run_with_streaming(delta_pid::control::JointPids::uniform(pid), &mut ())
+                })
                 .map_err(|source| ConfigError::Run {
                     fields: self.changed_sections(),
                     line: None,
@@ -708,9 +795,36 @@ impl Config {
         Ok(e.driven_by([np_name, g_name]))
     }
 
-    /// The work, memory and output of `reproduce` with this file, `seeds` overriding
-    /// `optimizer.seeds` (`--seeds`): the study (three algorithms × seeds runs), six tracking runs
-    /// with their series, their CSV and SVG files.
+    /// The tracking runs of a tuning for tracking (`tune --objective tracking`, the
+    /// tracking-tuned PID of `pareto` and `reproduce`): `population × (generations + 1)`
+    /// evaluations of [`Config::tune_estimate`], each `runs_per_evaluation` runs (restarts ×
+    /// scenarios) of this file's `[simulation]`; `extra` names the flags that multiply them.
+    ///
+    /// # Errors
+    /// [`LimitError`] if a size is past its cap (the total is for the caller to check).
+    pub(crate) fn tracking_tune_estimate(
+        &self,
+        algorithm: AnyAlgorithm,
+        (population, generations): (Option<usize>, Option<usize>),
+        runs_per_evaluation: f64,
+        extra: impl IntoIterator<Item = Name> + Clone,
+    ) -> Result<Estimate, LimitError> {
+        let flat = self.tune_estimate(algorithm, population, generations)?;
+        let np = population
+            .or(algorithm.population())
+            .map_or(4.0, |p| p as f64);
+        let g = generations.unwrap_or(self.optimizer.generations) as f64;
+        let (ticks, substeps) = self.tracking_size()?;
+        let mut runs = Estimate::study_runs(np * (g + 1.0) * runs_per_evaluation, ticks, substeps);
+        runs.tuning_by = flat.tuning_by;
+        Ok(runs.driven_by(extra))
+    }
+
+    /// The work, memory and output of `reproduce`'s paper sections with this file, `seeds`
+    /// overriding `optimizer.seeds` (`--seeds`): the study (three algorithms × seeds runs), six
+    /// tracking runs with their series, their CSV and SVG files. `config --check` checks it; the
+    /// sections beyond the paper depend on `reproduce`'s flags too and are
+    /// [`Config::reproduce_sections_estimate`].
     ///
     /// # Errors
     /// [`LimitError`] if a size is past its cap (the total is for the caller to check).
@@ -742,6 +856,63 @@ impl Config {
         let mut total = total.plus(tracking);
         // One figure's SVG text is held while it is written.
         total.memory_bytes += ticks as f64 * limits::SVG_BYTES_PER_TICK;
+        Ok(total)
+    }
+
+    /// The work of `reproduce`'s sections beyond the paper with this file, `mc_runs`
+    /// overriding `robustness.monte_carlo_runs` (`--mc-runs`): the section "tuning for
+    /// tracking" (the tracking-tuned PID, best of 4 runs, and NSGA-II's 100 × 101 runs); with
+    /// `beyond_pid` the FOPID and the ADRC tuned for tracking the same way; the Monte-Carlo
+    /// section (3 controllers, 7 with `beyond_pid`). `reproduce` checks it with
+    /// [`Config::reproduce_estimate`] before any work.
+    ///
+    /// # Errors
+    /// [`LimitError`] if a size is past its cap (the total is for the caller to check).
+    pub(crate) fn reproduce_sections_estimate(
+        &self,
+        mc_runs: Option<u64>,
+        beyond_pid: bool,
+    ) -> Result<Estimate, LimitError> {
+        let o = &self.optimizer;
+        let (ticks, substeps) = self.tracking_size()?;
+        let mut total = Estimate::default();
+        // Tuning for tracking: the PID (and with --beyond-pid the FOPID and the ADRC), each the
+        // best of 4 runs; the Pareto front of NSGA-II (100 individuals, 100 generations).
+        let tuned = if beyond_pid { 3.0 } else { 1.0 };
+        let restarts = crate::commands::tune::DEFAULT_RESTARTS as f64;
+        let driven = [
+            Name::field("simulation.control_rate_hz"),
+            Name::field("simulation.integration_step_s"),
+        ];
+        total = total.plus(
+            self.tracking_tune_estimate(
+                o.chosen().map_err(|_| LimitError {
+                    name: Name::field("optimizer.algorithm"),
+                    value: o.algorithm.clone(),
+                    rule: "is not an algorithm".into(),
+                })?,
+                (None, None),
+                restarts,
+                driven.clone(),
+            )?
+            .times(tuned),
+        );
+        total = total.plus(Estimate::study_runs(100.0 * 101.0, ticks, substeps).driven_by(driven));
+        // The Monte-Carlo section, on the paper's timing.
+        let mc_name = Name::either(
+            mc_runs.is_some(),
+            "--mc-runs",
+            "robustness.monte_carlo_runs",
+        );
+        let mc = limits::count(
+            mc_name.clone(),
+            mc_runs.unwrap_or(self.robustness.monte_carlo_runs),
+            0,
+            limits::MAX_MC_RUNS,
+        )?;
+        let controllers = if beyond_pid { 7.0 } else { 3.0 };
+        total = total
+            .plus(Estimate::study_runs(mc as f64 * controllers, 12_001, 1).driven_by([mc_name]));
         Ok(total)
     }
 
@@ -789,6 +960,19 @@ impl Config {
     /// `robustness.plant_mass_scale` differs from 1, in which case the scenario is labelled a
     /// mass-mismatch study (PAPER-NOTES point 18).
     pub(crate) fn scenario(&self, kind: ScenarioKind) -> Result<Scenario, ConfigError> {
+        self.scenario_with(kind, false)
+    }
+
+    /// [`Config::scenario`] for a **streamed** run (`run_*_streaming`): the file's timing without
+    /// the reference sampled at its rate, so that the run's memory does not grow with
+    /// `simulation.control_rate_hz` (issue #14, item 2). A held run of it samples the
+    /// reference for itself.
+    pub(crate) fn streamed_scenario(&self, kind: ScenarioKind) -> Result<Scenario, ConfigError> {
+        self.scenario_with(kind, true)
+    }
+
+    /// [`Config::scenario`], with the timing streamed or held.
+    fn scenario_with(&self, kind: ScenarioKind, streamed: bool) -> Result<Scenario, ConfigError> {
         let nominal = self.robot.masses;
         let r = &self.robustness;
         let sim = &self.simulation;
@@ -803,10 +987,15 @@ impl Config {
             _ if mismatch => Scenario::mass_mismatch(nominal),
             _ => Scenario::robustness(),
         };
-        let mut scenario = base
+        let base = base
             .with_geometry(self.robot.geometry)
-            .map_err(value("robot.geometry"))?
-            .with_timing(timing)
+            .map_err(value("robot.geometry"))?;
+        let timed = if streamed {
+            base.with_streamed_timing(timing)
+        } else {
+            base.with_timing(timing)
+        };
+        let mut scenario = timed
             .map_err(value("simulation.control_rate_hz"))?
             .with_model_parameters(nominal)
             .with_plant_parameters(nominal)
@@ -908,7 +1097,7 @@ fn related_field(field: &str) -> Option<&'static str> {
 }
 
 /// The text of the file at `path`: a regular file of at most [`limits::MAX_CONFIG_BYTES`].
-fn read_capped(path: &Path) -> std::io::Result<String> {
+pub(crate) fn read_capped(path: &Path) -> std::io::Result<String> {
     use std::io::Read as _;
     let too_big = |len: u64| {
         std::io::Error::new(
@@ -1004,6 +1193,34 @@ fn written_fields(text: &str, sections: &[&str]) -> Vec<(String, usize)> {
             }
         }
     }
+    out.sort_by_key(|(_, at)| *at);
+    out
+}
+
+/// The leaf fields written under the dotted `section` of the document `text`, each as
+/// `field = value` (as written), with its byte offset, in the order written.
+fn written_values(text: &str, section: &str) -> Vec<(String, usize)> {
+    let Ok(doc) = toml_edit::ImDocument::parse(text) else {
+        return Vec::new();
+    };
+    let mut table: &dyn toml_edit::TableLike = doc.as_table();
+    for part in section.split('.') {
+        match table.get(part).and_then(|i| i.as_table_like()) {
+            Some(inner) => table = inner,
+            None => return Vec::new(),
+        }
+    }
+    let mut out: Vec<(String, usize)> = table
+        .iter()
+        .filter_map(|(key, item)| {
+            let v = item.as_value()?;
+            let at = item.span().map_or(0, |s| s.start);
+            let shown = text
+                .get(v.span()?)
+                .map_or_else(|| v.to_string(), str::to_owned);
+            Some((format!("{section}.{key} = {}", shown.trim()), at))
+        })
+        .collect();
     out.sort_by_key(|(_, at)| *at);
     out
 }

@@ -13,6 +13,7 @@
 //! | controller ticks of `simulate` | [`MIN_TICKS`] … [`MAX_STREAMED_TICKS`] = 100 000 001 | streamed: reference, metrics and CSV tick by tick, no memory per tick; bounded by the RK4 steps (and the CSV by the output cap) |
 //! | cost evaluations of a command | [`MAX_EVALUATIONS`] = 10⁸ | about 25 min at 15 µs each |
 //! | RK4 steps of a command | [`MAX_RK4_STEPS`] = 10⁸ | about 13 min at 7.5 µs each |
+//! | tracking runs of a command (tracking tuning, Pareto fronts, Monte-Carlo studies), counted in paper-sized runs (12 001 ticks of one RK4 step) | [`MAX_TRACKING_RUNS`] = 10⁶ | about 4.7 h of CPU at 17 ms a run (release); `montecarlo` with 10 controllers at [`MAX_MC_RUNS`] |
 //! | memory estimate of a command | [`MAX_MEMORY_BYTES`] = 1 GiB | |
 //! | bytes a command writes | [`MAX_OUTPUT_BYTES`] = 1 GiB | |
 //! | frequency grid of the specs | [`MAX_GRID_POINTS`] = 100 000 | 250 × the paper's 400; every evaluation sweeps it |
@@ -66,6 +67,10 @@ pub(crate) const MAX_STREAMED_TICKS: u64 = 100_000_001;
 pub(crate) const MAX_EVALUATIONS: f64 = 1e8;
 /// Most RK4 steps of one command.
 pub(crate) const MAX_RK4_STEPS: f64 = 1e8;
+/// Most tracking runs of one command, in paper-sized runs ([`PAPER_RUN_RK4_STEPS`] RK4 steps).
+pub(crate) const MAX_TRACKING_RUNS: f64 = 1e6;
+/// RK4 steps of the paper's tracking run (12 001 ticks of one step at 1 kHz).
+pub(crate) const PAPER_RUN_RK4_STEPS: f64 = 12_001.0;
 /// Largest memory estimate of one command.
 pub(crate) const MAX_MEMORY_BYTES: f64 = 1024.0 * 1024.0 * 1024.0;
 /// Most bytes one command writes.
@@ -299,8 +304,11 @@ pub(crate) fn substeps_of_step(name: Name, rate: f64, step: f64) -> Result<u32, 
 pub(crate) struct Estimate {
     /// Cost evaluations.
     pub(crate) evaluations: f64,
-    /// RK4 steps of the plant.
+    /// RK4 steps of the plant (of one streamed or held run, or a few).
     pub(crate) rk4_steps: f64,
+    /// Tracking runs of a study (tracking tuning, Pareto front, Monte Carlo), counted in
+    /// paper-sized runs.
+    pub(crate) tracking_runs: f64,
     /// Peak memory (bytes).
     pub(crate) memory_bytes: f64,
     /// Bytes written to files or stdout.
@@ -344,6 +352,17 @@ impl Estimate {
         }
     }
 
+    /// `runs` tracking runs of `ticks` ticks with `substeps` RK4 steps each, for a study (their
+    /// metrics kept, not their series), in paper-sized runs.
+    pub(crate) fn study_runs(runs: f64, ticks: u64, substeps: u32) -> Self {
+        Self {
+            tracking_runs: runs * ticks as f64 * f64::from(substeps) / PAPER_RUN_RK4_STEPS,
+            // Each run's metrics and status (generous).
+            memory_bytes: runs * 256.0,
+            ..Self::default()
+        }
+    }
+
     /// One streamed tracking run (see [`check_simulation`]): `ticks × substeps` RK4 steps, no
     /// memory per tick.
     pub(crate) fn streamed_tracking(ticks: u64, substeps: u32) -> Self {
@@ -358,6 +377,7 @@ impl Estimate {
     pub(crate) fn times(mut self, times: f64) -> Self {
         self.evaluations *= times;
         self.rk4_steps *= times;
+        self.tracking_runs *= times;
         self.memory_bytes *= times;
         self.output_bytes *= times;
         self
@@ -368,6 +388,7 @@ impl Estimate {
     pub(crate) fn plus(mut self, other: Self) -> Self {
         self.evaluations += other.evaluations;
         self.rk4_steps += other.rk4_steps;
+        self.tracking_runs += other.tracking_runs;
         self.memory_bytes += other.memory_bytes;
         self.output_bytes += other.output_bytes;
         add_names(&mut self.tuning_by, other.tuning_by);
@@ -386,7 +407,7 @@ impl Estimate {
     /// if there are any, the RK4 steps' and output's if there are any.
     #[must_use]
     pub(crate) fn driven_by(mut self, names: impl IntoIterator<Item = Name> + Clone) -> Self {
-        if self.evaluations > 0.0 {
+        if self.evaluations > 0.0 || self.tracking_runs > 0.0 {
             add_names(&mut self.tuning_by, names.clone());
         }
         if self.rk4_steps > 0.0 || self.output_bytes > 0.0 {
@@ -415,6 +436,12 @@ impl Estimate {
                 self.rk4_steps,
                 MAX_RK4_STEPS,
                 &self.tracking_by,
+            ),
+            (
+                "paper-sized tracking runs",
+                self.tracking_runs,
+                MAX_TRACKING_RUNS,
+                &self.tuning_by,
             ),
             ("bytes of memory", memory, MAX_MEMORY_BYTES, &both),
             (

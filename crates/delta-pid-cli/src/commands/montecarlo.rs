@@ -522,7 +522,8 @@ fn parse_controllers(text: &str, path: &Path) -> Result<Vec<StudyController>, Cl
 
 /// Reads `--config FILE`.
 fn load_controllers(path: &Path) -> Result<Vec<StudyController>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::StudyFile {
+    // A regular file of at most 1 MiB (never a FIFO or device: issue #14, item 2).
+    let text = crate::config::read_capped(path).map_err(|e| CliError::StudyFile {
         path: path.to_path_buf(),
         field: None,
         line: None,
@@ -545,7 +546,7 @@ fn controllers(args: &MonteCarloArgs) -> Result<Vec<StudyController>, CliError> 
                 } else {
                     format!("controller[{}]", j - from_flags + 1)
                 };
-                let text = std::fs::read_to_string(path).unwrap_or_default();
+                let text = crate::config::read_capped(path).unwrap_or_default();
                 let line = toml_edit::ImDocument::parse(text.as_str())
                     .ok()
                     .and_then(|d| {
@@ -716,7 +717,7 @@ fn load_uncertainty(path: Option<&Path>) -> Result<Uncertainty, CliError> {
     match path {
         None => Ok(Uncertainty::default()),
         Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| CliError::Uncertainty {
+            let text = crate::config::read_capped(p).map_err(|e| CliError::Uncertainty {
                 path: p.to_path_buf(),
                 field: None,
                 line: None,
@@ -743,6 +744,18 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
         })?
         .with_parallel(!args.serial);
     let controllers = controllers(args)?;
+    // Every controller runs --runs times (issue #14: the total work is bounded, whatever the
+    // number of controllers in the file).
+    crate::limits::Estimate::study_runs(args.runs as f64 * controllers.len() as f64, 12_001, 1)
+        .driven_by([
+            crate::limits::Name::flag("--runs"),
+            crate::limits::Name::flag(if args.config.is_some() {
+                "--config"
+            } else {
+                "--controller"
+            }),
+        ])
+        .check()?;
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(CliError::io(dir))?;
     }

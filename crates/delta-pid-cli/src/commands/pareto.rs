@@ -21,6 +21,7 @@ use crate::commands::tune::{
     tracking_objective,
 };
 use crate::error::CliError;
+use crate::limits::{self, Estimate, Name};
 use crate::report::tracking::{Mark, pareto_csv, pareto_figure};
 
 /// Arguments of `pareto`.
@@ -57,6 +58,35 @@ pub(crate) struct ParetoArgs {
 /// `delta-pid pareto`.
 pub(crate) fn run(args: &ParetoArgs) -> Output {
     let file = args.config.load()?;
+    // Limits (crate::limits), before anything grows with the numbers: every individual of
+    // every generation is a tracking run per scenario, then the tracking-tuned PID.
+    let population = Name::flag("--population");
+    limits::count(
+        population.clone(),
+        args.population as u64,
+        1,
+        limits::MAX_POPULATION,
+    )?;
+    let n_scenarios = args.scenarios.as_ref().map_or(1, |s| s.0.len()) as f64;
+    let (ticks, substeps) = file.tracking_size()?;
+    let mut drivers = vec![population, Name::flag("--generations")];
+    if args.scenarios.is_some() {
+        drivers.push(Name::flag("--scenarios"));
+    }
+    let restarts = DEFAULT_RESTARTS as f64;
+    Estimate::study_runs(
+        args.population as f64 * (args.generations as f64 + 1.0) * n_scenarios,
+        ticks,
+        substeps,
+    )
+    .driven_by(drivers.clone())
+    .plus(file.tracking_tune_estimate(
+        file.optimizer.chosen()?,
+        (None, None),
+        restarts * n_scenarios,
+        drivers,
+    )?)
+    .check()?;
     let nsga2 = Nsga2::default()
         .with_population(args.population)
         .map_err(|e| CliError::Flag {

@@ -59,20 +59,13 @@ pub(crate) struct ConfigArgs {
 /// `delta-pid reproduce`.
 pub(crate) fn run(args: &ReproduceArgs) -> Output {
     // The file, and the tracking runs that would fail late tried first (as `config --check`).
-    let config = Config::load_with_trial_runs(args.config.as_deref())?;
+    let config = Config::load(args.config.as_deref())?;
     // Limits (crate::limits), before anything grows with the numbers.
-    config.reproduce_estimate(args.seeds)?.check()?;
+    config
+        .reproduce_estimate(args.seeds)?
+        .plus(config.reproduce_sections_estimate(args.mc_runs, args.beyond_pid)?)
+        .check()?;
     let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
-    crate::limits::count(
-        crate::limits::Name::either(
-            args.mc_runs.is_some(),
-            "--mc-runs",
-            "robustness.monte_carlo_runs",
-        ),
-        mc_runs,
-        0,
-        crate::limits::MAX_MC_RUNS,
-    )?;
     let plan = config.plan(args.seeds)?;
     // Refuse a bad or unwritable output before any work; written whole or not at all.
     let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
@@ -163,47 +156,11 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     });
     let written = written.and_then(|mut files| {
         if mc_runs > 0 {
-            use delta_pid::robustness::StudyController;
-            use delta_pid::simulation::Controller;
-            let mut extra = Vec::new();
-            if let Some(gains) = tracking_tuned {
-                extra.push(StudyController::new(
-                    "tracking-tuned-pid",
-                    Controller::Standard(gains),
-                ));
-            }
-            let note = match &beyond_rows {
-                Some(rows) => {
-                    extra.extend(crate::report::robustness::beyond_pid_controllers(rows));
-                    "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s; the FOPIDs \
-                     (flat-phase, tracking-tuned) and the ADRCs (flat-phase with r only, \
-                     tracking-tuned with r, r', r'') are those of the section \"Beyond PID\"."
-                }
-                None => {
-                    "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s. The \
-                     FOPIDs and ADRCs of the beyond-PID comparison are computed only with \
-                     `reproduce --beyond-pid`, which adds them to this study."
-                }
-            };
-            let all: Vec<StudyController> = [
-                StudyController::from(Controller::RobustPid),
-                StudyController::from(Controller::AngelViola),
-            ]
-            .into_iter()
-            .chain(extra.iter().cloned())
-            .collect();
-            let described: Vec<(String, String)> = all
-                .iter()
-                .map(|c| {
-                    (
-                        c.label().to_owned(),
-                        crate::commands::montecarlo::describe(c),
-                    )
-                })
-                .collect();
+            let (extra, described, note) =
+                monte_carlo_controllers(tracking_tuned, beyond_rows.as_deref());
             bar.set_message(format!(
                 "robustness beyond the paper: {} x {mc_runs} Monte-Carlo runs, Table VII emulation",
-                all.len()
+                described.len()
             ));
             files.extend(crate::report::robustness::append(
                 staged.path(),
@@ -234,10 +191,60 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     Ok(out)
 }
 
+/// The controllers of the Monte-Carlo section beyond the paper's two (Eq. 32 and [2], which
+/// the section always runs first): the tracking-tuned PID when there is one, then the FOPIDs
+/// and ADRCs of `--beyond-pid`'s rows; every controller of the section labelled and described
+/// (label, parameters) in the order it runs; and the note on where they come from.
+fn monte_carlo_controllers(
+    tracking_tuned: Option<delta_pid::controllers::StandardPid>,
+    beyond_rows: Option<&[delta_pid::reproduction::beyond_pid::BeyondPidRow]>,
+) -> (
+    Vec<delta_pid::robustness::StudyController>,
+    Vec<(String, String)>,
+    &'static str,
+) {
+    use delta_pid::robustness::StudyController;
+    use delta_pid::simulation::Controller;
+    let mut extra = Vec::new();
+    if let Some(gains) = tracking_tuned {
+        extra.push(StudyController::new(
+            "tracking-tuned-pid",
+            Controller::Standard(gains),
+        ));
+    }
+    let note = match beyond_rows {
+        Some(rows) => {
+            extra.extend(crate::report::robustness::beyond_pid_controllers(rows));
+            "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s; the FOPIDs \
+             (flat-phase, tracking-tuned) and the ADRCs (flat-phase with r only, \
+             tracking-tuned with r, r', r'') are those of the section \"Beyond PID\"."
+        }
+        None => {
+            "The tracking-tuned PID is the section \"Beyond the paper: tuning for tracking\"'s. The \
+             FOPIDs and ADRCs of the beyond-PID comparison are computed only with \
+             `reproduce --beyond-pid`, which adds them to this study."
+        }
+    };
+    let described = [
+        StudyController::from(Controller::RobustPid),
+        StudyController::from(Controller::AngelViola),
+    ]
+    .iter()
+    .chain(&extra)
+    .map(|c| {
+        (
+            c.label().to_owned(),
+            crate::commands::montecarlo::describe(c),
+        )
+    })
+    .collect();
+    (extra, described, note)
+}
+
 /// `delta-pid config`.
 pub(crate) fn config(args: &ConfigArgs) -> Output {
     if let Some(path) = &args.check {
-        Config::load_with_trial_runs(Some(path))?;
+        Config::load(Some(path))?;
         return Ok(format!("{}: valid\n", path.display()));
     }
     if args.print_default {
@@ -295,4 +302,67 @@ fn beyond_the_paper(
         .map_err(CliError::io(&report))?;
     files.extend(extra);
     Ok(study.tuned.gains)
+}
+
+#[cfg(test)]
+mod tests {
+    use delta_pid::controllers::ROBUST_PID_EQ32;
+    use delta_pid::freqspec::LoopSpec;
+    use delta_pid::reproduction::beyond_pid::{TrackingTuning, beyond_pid_study};
+    use delta_pid::swarm_opt::{AnyAlgorithm, PsoDe};
+
+    use super::*;
+
+    /// What `reproduce --beyond-pid` hands to the Monte-Carlo section, from the library's real
+    /// rows at a small budget (the end-to-end run with the paper's budget took ~100 s of a debug
+    /// CI run): the labels in order, the rows picked by their labels, the parameters listed.
+    #[test]
+    fn beyond_pid_puts_the_fopids_and_the_adrcs_into_the_monte_carlo_section() {
+        // Table II's PSO-DE (NP 50) at 5 generations, 1 of tracking: with NP 6 and 2
+        // generations one of the rows' controllers diverged in its Table VI run.
+        let algorithm: AnyAlgorithm = PsoDe::default().into();
+        let tracking = TrackingTuning {
+            seed: TRACKING_SEED,
+            generations: 1,
+            restarts: 1,
+            pid: Some(ROBUST_PID_EQ32),
+        };
+        let rows = beyond_pid_study(
+            &LoopSpec::paper(),
+            algorithm,
+            BEYOND_PID_SEED,
+            5,
+            Some(tracking),
+        )
+        .unwrap();
+        let (extra, described, note) = monte_carlo_controllers(Some(ROBUST_PID_EQ32), Some(&rows));
+        let labels: Vec<&str> = described.iter().map(|(l, _)| l.as_str()).collect();
+        assert_eq!(
+            labels,
+            [
+                "robust-pid",
+                "angel-viola",
+                "tracking-tuned-pid",
+                "fopid-flat-phase",
+                "fopid-tracking-tuned",
+                "adrc-flat-phase",
+                "adrc-tracking-tuned"
+            ]
+        );
+        assert_eq!(extra.len(), 5, "the section runs Eq. 32 and [2] itself");
+        let fopid = &described[3].1;
+        assert!(fopid.starts_with("FOPID Kp = "), "{fopid}");
+        assert!(
+            described[5].1.starts_with("ADRC wc = "),
+            "{}",
+            described[5].1
+        );
+        assert!(note.contains("the section \"Beyond PID\""), "{note}");
+
+        // Without --beyond-pid: the tracking-tuned PID only, and the note says how to add them.
+        let (extra, described, note) = monte_carlo_controllers(Some(ROBUST_PID_EQ32), None);
+        assert_eq!(extra.len(), 1);
+        assert_eq!(described.len(), 3);
+        assert!(note.contains("reproduce --beyond-pid"), "{note}");
+    }
 }

@@ -156,7 +156,8 @@ fn scenario(args: &SimulateArgs) -> Result<Scenario, CliError> {
         (ScenarioChoice::Robustness, None) => ScenarioKind::Robustness,
         (ScenarioChoice::Robustness, Some(_)) => ScenarioKind::MassMismatch,
     };
-    let mut s = config.scenario(kind)?;
+    // Streamed (issue #14, item 2): the file's rate costs time, never memory per tick.
+    let mut s = config.streamed_scenario(kind)?;
     if let Some(kg) = args.plant_load_mass {
         let plant = config
             .robot

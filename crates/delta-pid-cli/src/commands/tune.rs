@@ -16,6 +16,7 @@ use crate::commands::controller_choice::{self, Family, FamilyArg};
 use crate::commands::freq::{report_json, report_table};
 use crate::config::{ConstraintChoice, ScaleChoice};
 use crate::error::CliError;
+use crate::limits::Name;
 
 /// Arguments of `tune`.
 #[derive(Debug, Args)]
@@ -216,12 +217,28 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     let mut file = args.config.load()?;
     // Limits (crate::limits), before anything grows with the numbers.
     let named = args.algorithm.map(|a| file.optimizer.settings_of(a));
-    file.tune_estimate(
-        named.map_or_else(|| file.optimizer.chosen(), Ok)?,
-        args.population,
-        args.generations,
-    )?
-    .check()?;
+    let estimated = named.map_or_else(|| file.optimizer.chosen(), Ok)?;
+    file.tune_estimate(estimated, args.population, args.generations)?
+        .check()?;
+    if args.objective == ObjectiveChoice::Tracking && args.plant.is_none() {
+        // Every evaluation is a tracking run per scenario, and the best of --restarts is kept.
+        let restarts = args.restarts.unwrap_or(DEFAULT_RESTARTS) as f64;
+        let scenarios = args.scenarios.as_ref().map_or(1, |s| s.0.len()) as f64;
+        let mut extra = Vec::new();
+        if args.restarts.is_some() {
+            extra.push(Name::flag("--restarts"));
+        }
+        if args.scenarios.is_some() {
+            extra.push(Name::flag("--scenarios"));
+        }
+        file.tracking_tune_estimate(
+            estimated,
+            (args.population, args.generations),
+            restarts * scenarios,
+            extra,
+        )?
+        .check()?;
+    }
     let o = &mut file.optimizer;
     o.generations = args.generations.unwrap_or(o.generations);
     o.scale = args.scale.unwrap_or(o.scale);
