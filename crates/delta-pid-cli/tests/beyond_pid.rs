@@ -4,20 +4,15 @@
 
 mod common;
 
-use common::{assert_bad_output, json, run};
+use common::{ADRC, FOPID, FOPID_TF, args, assert_bad_output, json, run};
 
 #[test]
 fn freq_reports_the_adrc_and_the_fopid_with_their_own_keys() {
-    let v = json(&[
-        "freq",
-        "--controller",
-        "adrc",
-        "--wc",
-        "40",
-        "--wo",
-        "200",
-        "--json",
-    ]);
+    let v = json(&args(&[
+        &["freq", "--controller", "adrc"],
+        &ADRC,
+        &["--json"],
+    ]));
     assert_eq!(v["controller"], "adrc");
     assert_eq!(v["wc"], 40.0);
     assert_eq!(v["wo"], 200.0);
@@ -27,24 +22,12 @@ fn freq_reports_the_adrc_and_the_fopid_with_their_own_keys() {
     assert!((v["phase_margin_deg"].as_f64().unwrap() - 41.235).abs() < 1e-3);
     assert_eq!(v["feasible"], false);
 
-    let v = json(&[
-        "freq",
-        "--controller",
-        "fopid",
-        "--kp",
-        "1500",
-        "--ki",
-        "400",
-        "--kd",
-        "60",
-        "--lambda",
-        "0.9",
-        "--mu",
-        "1.1",
-        "--tf",
-        "0.004",
-        "--json",
-    ]);
+    let v = json(&args(&[
+        &["freq", "--controller", "fopid"],
+        &FOPID,
+        &FOPID_TF,
+        &["--json"],
+    ]));
     for k in [
         "kp",
         "ki",
@@ -71,6 +54,7 @@ fn freq_reports_the_adrc_and_the_fopid_with_their_own_keys() {
 
 #[test]
 fn bad_parameters_exit_2_naming_the_flag() {
+    let simulate_fopid = args(&[&["simulate", "--controller", "fopid"], &FOPID, &FOPID_TF]);
     let cases: &[(&[&str], &str)] = &[
         (
             &["freq", "--controller", "adrc", "--wc", "0", "--wo", "200"],
@@ -137,25 +121,7 @@ fn bad_parameters_exit_2_naming_the_flag() {
             "--mu",
         ),
         (
-            &[
-                "simulate",
-                "--controller",
-                "fopid",
-                "--kp",
-                "1500",
-                "--ki",
-                "400",
-                "--kd",
-                "60",
-                "--lambda",
-                "0.9",
-                "--mu",
-                "1.1",
-                "--tf",
-                "0.004",
-                "--oustaloup-band",
-                "1000,10000",
-            ],
+            &args(&[&simulate_fopid, &["--oustaloup-band", "1000,10000"]])[..],
             "--oustaloup-band",
         ),
         (
@@ -181,20 +147,17 @@ fn bad_parameters_exit_2_naming_the_flag() {
 
 #[test]
 fn simulate_and_tune_the_adrc() {
-    let v = json(&[
-        "simulate",
-        "--controller",
-        "adrc",
-        "--wc",
-        "40",
-        "--wo",
-        "200",
-        "--adrc-reference",
-        "derivatives",
-        "--scenario",
-        "robustness",
-        "--json",
-    ]);
+    let v = json(&args(&[
+        &["simulate", "--controller", "adrc"],
+        &ADRC,
+        &[
+            "--adrc-reference",
+            "derivatives",
+            "--scenario",
+            "robustness",
+            "--json",
+        ],
+    ]));
     // Measured: [0.176, 0.186, 0.134] mm.
     let rms: Vec<f64> = v["rms_position_mm"]
         .as_array()
@@ -276,24 +239,13 @@ fn tune_the_fopid_and_the_adrc_for_tracking() {
 
 #[test]
 fn more_bad_input_exits_2_naming_the_parameter() {
-    let fopid = [
-        "simulate",
-        "--controller",
-        "fopid",
-        "--kp",
-        "1500",
-        "--ki",
-        "400",
-        "--kd",
-        "60",
-        "--tf",
-        "0.004",
-    ];
-    let with = |extra: &[&'static str]| {
-        let mut v: Vec<&str> = fopid.to_vec();
-        v.extend_from_slice(extra);
-        v
-    };
+    // The FOPID without its orders (each case gives them).
+    let fopid = args(&[
+        &["simulate", "--controller", "fopid"],
+        &FOPID[..6],
+        &FOPID_TF,
+    ]);
+    let with = |extra: &[&'static str]| args(&[&fopid, extra]);
     let cases: Vec<(Vec<&str>, &str)> = vec![
         // Orders outside (0, 2), or not numbers.
         (with(&["--lambda", "2.5", "--mu", "1"]), "--lambda"),
@@ -359,17 +311,11 @@ fn more_bad_input_exits_2_naming_the_parameter() {
             "--wo",
         ),
         (
-            vec![
-                "simulate",
-                "--controller",
-                "adrc",
-                "--wc",
-                "40",
-                "--wo",
-                "200",
-                "--b0",
-                "-1",
-            ],
+            args(&[
+                &["simulate", "--controller", "adrc"],
+                &ADRC,
+                &["--b0", "-1"],
+            ]),
             "--b0",
         ),
         (

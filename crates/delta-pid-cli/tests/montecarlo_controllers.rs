@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{assert_bad_input, json};
+use common::{ADRC, FOPID, FOPID_TF, args, assert_bad_input, json, montecarlo};
 use delta_pid::control::AdrcReference;
 use delta_pid::controllers::{FractionalPid, LinearAdrc, OustaloupBand, StandardPid};
 use delta_pid::robustness::{MonteCarlo, StudyController, Uncertainty};
@@ -52,22 +52,22 @@ fn assert_same(value: &serde_json::Value, controllers: &[StudyController], runs:
 
 #[test]
 fn flags_give_custom_fopid_and_adrc_as_simulate_does() {
-    let custom = json(&[
-        "montecarlo",
-        "--controller",
-        "robust-pid,custom",
-        "--kp",
-        "1500",
-        "--ti",
-        "1073.7",
-        "--td",
-        "0.045",
-        "--runs",
+    let custom = json(&montecarlo(
         "2",
-        "--seed",
-        "5",
-        "--json",
-    ]);
+        &[
+            "--controller",
+            "robust-pid,custom",
+            "--kp",
+            "1500",
+            "--ti",
+            "1073.7",
+            "--td",
+            "0.045",
+            "--seed",
+            "5",
+            "--json",
+        ],
+    ));
     let pid = StandardPid::with_eq23_filter(1500.0, 1073.7, 0.045).unwrap();
     assert_same(
         &custom,
@@ -78,34 +78,16 @@ fn flags_give_custom_fopid_and_adrc_as_simulate_does() {
         2,
         5,
     );
-    let beyond = json(&[
-        "montecarlo",
-        "--controller",
-        "fopid,adrc",
-        "--kp",
-        "1500",
-        "--ki",
-        "400",
-        "--kd",
-        "60",
-        "--lambda",
-        "0.9",
-        "--mu",
-        "1.1",
-        "--tf",
-        "0.004",
-        "--wc",
-        "40",
-        "--wo",
-        "200",
-        "--adrc-reference",
-        "derivatives",
-        "--runs",
+    let beyond = json(&montecarlo(
         "2",
-        "--seed",
-        "5",
-        "--json",
-    ]);
+        &args(&[
+            &["--controller", "fopid,adrc"],
+            &FOPID,
+            &FOPID_TF,
+            &ADRC,
+            &["--adrc-reference", "derivatives", "--seed", "5", "--json"],
+        ]),
+    ));
     let fopid = JointController::Fopid {
         gains: FractionalPid::new(1500.0, 400.0, 60.0, 0.9, 1.1, 0.004).unwrap(),
         band: OustaloupBand::DELTA_1KHZ,
@@ -132,16 +114,10 @@ fn a_config_file_labels_several_controllers_apart() {
     )
     .unwrap();
     let path = file.to_str().unwrap();
-    let value = json(&[
-        "montecarlo",
-        "--controller",
-        "robust-pid",
-        "--config",
-        path,
-        "--runs",
+    let value = json(&montecarlo(
         "2",
-        "--json",
-    ]);
+        &["--controller", "robust-pid", "--config", path, "--json"],
+    ));
     let soft = StandardPid::with_eq23_filter(1000.0, 1073.7, 0.05).unwrap();
     let parallel =
         delta_pid::controllers::ParallelPid::new(583.42, 3012.1, 40.5073, 0.006943).unwrap();
@@ -161,14 +137,14 @@ fn a_config_file_labels_several_controllers_apart() {
         2023,
     );
     // The file alone replaces the default pair.
-    let alone = json(&["montecarlo", "--config", path, "--runs", "1", "--json"]);
+    let alone = json(&montecarlo("1", &["--config", path, "--json"]));
     assert_eq!(alone["summaries"].as_array().unwrap().len(), 3);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
 fn bad_gains_exit_2_naming_the_flag() {
-    for (args, expect) in [
+    for (flags, expect) in [
         (&["--controller", "custom"][..], "--kp"),
         (
             &[
@@ -202,35 +178,15 @@ fn bad_gains_exit_2_naming_the_flag() {
         ),
         (&["--controller", "robust-pid", "--kp", "5"][..], "--kp"),
         (
-            &[
-                "--controller",
-                "fopid",
-                "--kp",
-                "1500",
-                "--ki",
-                "400",
-                "--kd",
-                "60",
-                "--lambda",
-                "0.9",
-            ][..],
+            &args(&[&["--controller", "fopid"], &FOPID[..8]])[..],
             "--mu",
         ),
         (
-            &[
-                "--controller",
-                "fopid",
-                "--kp",
-                "1500",
-                "--ki",
-                "400",
-                "--kd",
-                "60",
-                "--lambda",
-                "2.5",
-                "--mu",
-                "1.1",
-            ][..],
+            &args(&[
+                &["--controller", "fopid"],
+                &FOPID[..6],
+                &["--lambda", "2.5", "--mu", "1.1"],
+            ])[..],
             "--lambda",
         ),
         (&["--controller", "adrc", "--wc", "40"][..], "--wo"),
@@ -239,15 +195,7 @@ fn bad_gains_exit_2_naming_the_flag() {
             "--wc",
         ),
         (
-            &[
-                "--controller",
-                "adrc",
-                "--wc",
-                "40",
-                "--wo",
-                "200",
-                "--no-ctc",
-            ][..],
+            &args(&[&["--controller", "adrc"], &ADRC, &["--no-ctc"]])[..],
             "--no-ctc",
         ),
         (
@@ -257,9 +205,8 @@ fn bad_gains_exit_2_naming_the_flag() {
         (&["--controller", "robust-pid,robust-pid"][..], "twice"),
         (&["--controller", "robust-pid", "--wc", "40"][..], "--wc"),
     ] {
-        let all = [&["montecarlo", "--runs", "1"][..], args].concat();
-        let err = assert_bad_input(&all);
-        assert!(err.contains(expect), "{args:?}: {err}");
+        let err = assert_bad_input(&montecarlo("1", flags));
+        assert!(err.contains(expect), "{flags:?}: {err}");
     }
 }
 
@@ -320,13 +267,7 @@ fn bad_config_files_exit_2_naming_field_and_line() {
     ] {
         let file = dir.join(format!("{name}.toml"));
         std::fs::write(&file, body).unwrap();
-        let err = assert_bad_input(&[
-            "montecarlo",
-            "--runs",
-            "1",
-            "--config",
-            file.to_str().unwrap(),
-        ]);
+        let err = assert_bad_input(&montecarlo("1", &["--config", file.to_str().unwrap()]));
         assert!(err.contains(expect), "{name}: {err}");
     }
     let missing = dir.join("missing.toml");
@@ -334,17 +275,26 @@ fn bad_config_files_exit_2_naming_field_and_line() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The wiring of `reproduce --beyond-pid` end to end at a small budget (2 generations per
+/// tuning run, 1 Monte-Carlo run per controller): its controllers reach the Monte-Carlo section.
+/// The labels and the rows picked are checked at the paper's population by the unit test
+/// `beyond_pid_puts_the_fopids_and_the_adrcs_into_the_monte_carlo_section`; this run took about
+/// 100 s of CI with the paper's 50 generations.
 #[test]
 fn reproduce_beyond_pid_adds_the_fopid_and_the_adrc_to_the_study() {
     let dir = temp_dir("reproduce");
     let out = dir.join("out");
+    let small = dir.join("small.toml");
+    std::fs::write(&small, "[optimizer]\ngenerations = 2\n").unwrap();
     let run = common::run(&[
         "reproduce",
         "--beyond-pid",
+        "--config",
+        small.to_str().unwrap(),
         "--seeds",
         "1",
         "--mc-runs",
-        "2",
+        "1",
         "--quiet",
         "--out",
         out.to_str().unwrap(),

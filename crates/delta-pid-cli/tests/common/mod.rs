@@ -91,3 +91,24 @@ pub(crate) fn assert_bad_output(out: &Output, what: &str) -> String {
 pub(crate) fn assert_bad_input(args: &[&str]) -> String {
     assert_bad_output(&run(args), &format!("{args:?}"))
 }
+
+/// The FOPID the tests use (issue 12): `--kp 1500 --ki 400 --kd 60 --lambda 0.9 --mu 1.1`; add
+/// [`FOPID_TF`] for its filter.
+pub(crate) const FOPID: [&str; 10] = [
+    "--kp", "1500", "--ki", "400", "--kd", "60", "--lambda", "0.9", "--mu", "1.1",
+];
+/// The FOPID's filter time constant `--tf 0.004`.
+pub(crate) const FOPID_TF: [&str; 2] = ["--tf", "0.004"];
+/// The ADRC the tests use: `--wc 40 --wo 200`.
+pub(crate) const ADRC: [&str; 4] = ["--wc", "40", "--wo", "200"];
+
+/// `parts` joined into one argument list, e.g. `args(&[&["freq", "--controller", "fopid"],
+/// &FOPID, &FOPID_TF, &["--json"]])`.
+pub(crate) fn args<'a>(parts: &[&[&'a str]]) -> Vec<&'a str> {
+    parts.concat()
+}
+
+/// `montecarlo --runs RUNS`, then `rest`.
+pub(crate) fn montecarlo<'a>(runs: &'a str, rest: &[&'a str]) -> Vec<&'a str> {
+    args(&[&["montecarlo", "--runs", runs], rest])
+}
