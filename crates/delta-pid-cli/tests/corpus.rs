@@ -213,6 +213,20 @@ fn integer_flags() {
                 Allow::Input,
             ),
             (
+                vec![
+                    "pareto",
+                    "--population",
+                    v,
+                    "--generations",
+                    "1",
+                    "--out",
+                    never,
+                    "--json",
+                ],
+                "--population",
+                Allow::Input,
+            ),
+            (
                 vec!["simulate", "--substeps", v, "--json"],
                 "--substeps",
                 Allow::RunFailure,
@@ -238,7 +252,7 @@ fn integer_flags() {
             }
         }
     }
-    // `reproduce` only ever refused here: no folder was made.
+    // `reproduce` and `pareto` only ever refused here: no folder was made.
     if Path::new(never).exists() {
         failures.push(format!("{never} was created by a refused run"));
     }
@@ -448,11 +462,11 @@ fn config_fields() {
         // section with the key the library names; always the line for a value error.
         let needles = [dotted.as_str(), section.as_str()];
         match contract(&args, &out, &needles, Allow::Input) {
-            Ok(0) => Ok(true),
+            Ok(0) => Ok(None),
             Ok(_) => {
-                let err = String::from_utf8_lossy(&out.stderr);
+                let err = String::from_utf8_lossy(&out.stderr).into_owned();
                 if err.contains("line") {
-                    Ok(false)
+                    Ok(Some(err))
                 } else {
                     Err(format!("{text:?}: no line in: {err}"))
                 }
@@ -461,12 +475,101 @@ fn config_fields() {
         }
     });
     let mut accepted: Vec<(PathBuf, String)> = Vec::new();
+    let mut refused: Vec<(PathBuf, String)> = Vec::new();
     for (r, (path, _, _, dotted)) in checked.into_iter().zip(&files) {
         match r {
-            Ok(true) => accepted.push((path.clone(), dotted.clone())),
-            Ok(false) => {}
+            Ok(None) => accepted.push((path.clone(), dotted.clone())),
+            Ok(Some(err)) => refused.push((path.clone(), err)),
             Err(e) => failures.push(e),
         }
+    }
+    // What the check refuses, every command that takes the file refuses before any work, with
+    // the same line (exit 2, never a run failure): each refused file through one command in
+    // turn; a robot refused for its model or its trial runs through all of them.
+    let never = dir.join("never");
+    let never_s = never.to_str().unwrap().to_owned();
+    let commands = |p: &str| -> Vec<Vec<String>> {
+        let s = |a: &[&str]| a.iter().map(|x| (*x).to_owned()).collect::<Vec<String>>();
+        vec![
+            s(&["simulate", "--config", p, "--json"]),
+            s(&["tune", "--config", p, "--generations", "1", "--json"]),
+            s(&[
+                "pareto",
+                "--config",
+                p,
+                "--population",
+                "4",
+                "--generations",
+                "1",
+                "--out",
+                &never_s,
+                "--json",
+            ]),
+            s(&[
+                "freq", "--config", p, "--kp", "1853.4", "--ti", "1073.7", "--td", "0.0413",
+                "--json",
+            ]),
+            s(&["ik", "--config", p, "--xyz", "0,0,-0.6", "--json"]),
+            s(&["fk", "--config", p, "--theta", "0.1,0.2,0.3", "--json"]),
+            s(&[
+                "dynamics",
+                "--config",
+                p,
+                "--theta",
+                "0.1,0.2,0.3",
+                "--json",
+            ]),
+            s(&[
+                "reproduce",
+                "--config",
+                p,
+                "--seeds",
+                "1",
+                "--mc-runs",
+                "0",
+                "--out",
+                &never_s,
+                "--quiet",
+            ]),
+        ]
+    };
+    let mut physical = 0;
+    let mut refused_runs = Vec::new();
+    for (i, (path, err)) in refused.iter().enumerate() {
+        let all = commands(path.to_str().unwrap());
+        let n = all.len();
+        let by_model = err.contains("mass matrix") || err.contains("fails in the");
+        if by_model {
+            physical += 1;
+        }
+        for (k, args) in all.into_iter().enumerate() {
+            if k == i % n || (by_model && physical <= 2) {
+                refused_runs.push((args, err.clone()));
+            }
+        }
+    }
+    assert!(
+        physical > 0,
+        "no file refused for its robot's model or runs"
+    );
+    cases += refused_runs.len();
+    let results = par_map(&refused_runs, |(args, check_err)| {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = run(&args);
+        match contract(&args, &out, &[], Allow::Input) {
+            Ok(2) if String::from_utf8_lossy(&out.stderr) == *check_err => None,
+            Ok(c) => Some(format!(
+                "config --check refused {} with {check_err} but {} gave exit {c}: {}",
+                args[2],
+                args[0],
+                String::from_utf8_lossy(&out.stderr)
+            )),
+            Err(e) => Some(e),
+        }
+    });
+    failures.extend(results.into_iter().flatten());
+    if never.exists() {
+        failures.push("a refused pareto or reproduce created its --out folder".into());
     }
     // What the check accepts, the commands that read the field accept.
     let mut runs_all = Vec::new();
@@ -478,10 +581,11 @@ fn config_fields() {
             .iter()
             .any(|sec| field.starts_with(sec))
         {
-            runs.push((
-                s(&["simulate", "--config", &p, "--json"]),
-                Allow::RunFailure,
-            ));
+            // The check's trial runs are simulate's default run: it never fails after them
+            // (every other file: each run is now three tracking runs with the trial runs).
+            if i % 2 == 0 {
+                runs.push((s(&["simulate", "--config", &p, "--json"]), Allow::Input));
+            }
         } else {
             runs.push((
                 s(&["tune", "--config", &p, "--generations", "2", "--json"]),
@@ -601,6 +705,8 @@ fn config_files() {
             vec!["simulate", "--config", f, "--json"],
             vec!["tune", "--config", f, "--json"],
             vec!["reproduce", "--config", f, "--out", out_s, "--quiet"],
+            vec!["montecarlo", "--config", f, "--runs", "1", "--json"],
+            vec!["montecarlo", "--uncertainty", f, "--runs", "1", "--json"],
         ] {
             cases += 1;
             let out = run(&args);
@@ -844,4 +950,134 @@ fn pipes_and_streams() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains("delta-pid <"), "{err}");
+}
+
+/// Work that grows with several numbers at once: each refused before any work, naming the
+/// numbers that drive it (tracking tuning × restarts, Pareto fronts, Monte-Carlo studies of many
+/// controllers, a reproduction whose tracking sections would run for days).
+#[test]
+fn work_of_studies() {
+    let dir = scratch("work");
+    let never = dir.join("never");
+    let never = never.to_str().unwrap();
+    let controllers = dir.join("controllers.toml");
+    let entry = "[[controller]]\nkind = \"custom\"\nkp = 1000\nti = 1073.7\ntd = 0.05\n";
+    let file: String = (0..11)
+        .map(|i| format!("{entry}label = \"c{i}\"\n\n"))
+        .collect();
+    std::fs::write(&controllers, file).unwrap();
+    let c = controllers.to_str().unwrap();
+    let generations = dir.join("generations.toml");
+    std::fs::write(&generations, "[optimizer]\ngenerations = 10000\n").unwrap();
+    let g = generations.to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec![
+                "tune",
+                "--objective",
+                "tracking",
+                "--restarts",
+                "1000",
+                "--json",
+            ],
+            "--restarts",
+        ),
+        (
+            vec![
+                "tune",
+                "--controller",
+                "fopid",
+                "--objective",
+                "tracking",
+                "--restarts",
+                "1000",
+                "--json",
+            ],
+            "--restarts",
+        ),
+        (
+            vec![
+                "tune",
+                "--objective",
+                "tracking",
+                "--scenarios",
+                "nominal,robustness,load=0.2,load=0.3",
+                "--generations",
+                "100000",
+                "--json",
+            ],
+            "--generations",
+        ),
+        (
+            vec![
+                "pareto",
+                "--population",
+                "100000",
+                "--generations",
+                "100000",
+                "--out",
+                never,
+                "--json",
+            ],
+            "--population",
+        ),
+        (
+            vec!["montecarlo", "--config", c, "--runs", "100000", "--json"],
+            "--runs",
+        ),
+        (
+            vec![
+                "reproduce",
+                "--config",
+                g,
+                "--seeds",
+                "1",
+                "--out",
+                never,
+                "--quiet",
+            ],
+            "optimizer.generations",
+        ),
+    ];
+    let mut failures = Vec::new();
+    for (args, needle) in &cases {
+        let started = std::time::Instant::now();
+        let out = run(args);
+        match contract(args, &out, &[needle], Allow::Input) {
+            Ok(2) if started.elapsed().as_secs() < 30 => {}
+            Ok(c) => failures.push(format!(
+                "{args:?}: exit {c} after {:?}, expected a refusal up front",
+                started.elapsed()
+            )),
+            Err(e) => failures.push(e),
+        }
+    }
+    if Path::new(never).exists() {
+        failures.push("a refused run created its --out folder".into());
+    }
+    report("work of studies", &failures, cases.len());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `simulate --config` at the file's highest rates streams its reference as `--control-rate`
+/// does (issue #14, item 2): at 25 kHz (300 001 ticks) it runs in 48 MiB of virtual memory,
+/// where holding the reference would take 62 MB more (measured peak RSS 10.9 MB, as at 1 kHz).
+#[test]
+fn simulate_streams_the_files_rate() {
+    let dir = scratch("stream");
+    let file = dir.join("fast.toml");
+    std::fs::write(
+        &file,
+        "[simulation]\ncontrol_rate_hz = 25000.0\nintegration_step_s = 4e-5\n",
+    )
+    .unwrap();
+    let args = ["simulate", "--config", file.to_str().unwrap(), "--json"];
+    let out = common::run_limited(&args, 48 * 1024, TIMEOUT_S, "", "");
+    assert_eq!(
+        contract(&args, &out, &[], Allow::Input),
+        Ok(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
