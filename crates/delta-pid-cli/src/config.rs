@@ -118,8 +118,8 @@ pub(crate) enum ConfigError {
         theta[2]
     )]
     Model {
-        /// The fields the file writes in `[robot.masses]`, with their values (or, without the
-        /// file's text, `robot.masses`).
+        /// The fields the file writes in `[robot.masses]` (else in `[robot.geometry]`), with
+        /// their values (or, without the file's text, `robot.masses`).
         fields: String,
         /// 1-based line of the first of them.
         line: Option<usize>,
@@ -469,7 +469,11 @@ impl Config {
                 theta,
                 time,
             } => {
-                let written = written_values(text, "robot.masses");
+                // The masses written; a robot refused for its geometry alone: its fields.
+                let mut written = written_values(text, "robot.masses");
+                if written.is_empty() {
+                    written = written_values(text, "robot.geometry");
+                }
                 ConfigError::Model {
                     fields: if written.is_empty() {
                         fields
@@ -691,8 +695,8 @@ impl Config {
     /// divergence under the file's disturbance or gravity; a singular pose) fails because of the
     /// file: [`Config::load`] calls this for `config --check` and every command that takes
     /// `--config`, so the check refuses what any command would. The runs are streamed (no
-    /// memory per tick) and cost two tracking runs at the file's rate (about 0.1 s in release
-    /// at 1 kHz).
+    /// memory per tick) and cost two tracking runs at the file's rate (about 0.17 s of CPU in a
+    /// debug build at 1 kHz, see the crate README).
     ///
     /// With the paper's robot, simulation and robustness sections these are the paper's runs
     /// (Tables IV and VI, tested in `delta-pid`), which are not repeated.
@@ -1489,6 +1493,23 @@ mod tests {
             assert!(msg.contains(field), "{text}: {msg}");
             assert!(msg.contains(&format!("line {line}")), "{text}: {msg}");
         }
+    }
+
+    #[test]
+    fn a_robot_without_inertia_is_refused_by_its_model_before_any_run() {
+        let text = "[robot.masses]\nupper_arm_mass = 0.0\nelbow_mass = 0.0\n\
+                    lower_arm_mass = 0.0\nplatform_mass = 0.0\nload_mass = 0.0\n\
+                    motor_inertia = 0.0\n";
+        let err = Config::from_toml_str(text).unwrap_err();
+        assert!(matches!(err, ConfigError::Model { .. }), "{err}");
+        let msg = err.to_string();
+        assert!(
+            msg.contains("robot.masses.upper_arm_mass = 0.0") && msg.contains("(line 2)"),
+            "{msg}"
+        );
+        assert!(msg.contains("not positive definite"), "{msg}");
+        // One massless link is a valid robot: M(theta) keeps the others' inertia.
+        assert!(Config::from_toml_str("[robot.masses]\nupper_arm_mass = 0.0\n").is_ok());
     }
 
     #[test]
