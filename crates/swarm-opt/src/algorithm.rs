@@ -259,9 +259,8 @@ impl AnyAlgorithm {
     }
 
     /// Sets the boundary handling of a population algorithm (no effect on Nelder–Mead, whose
-    /// barrier refuses out-of-box points, and CMA-ES, which maps its samples into the box).
-    /// barrier refuses out-of-box points, nor on L-SHADE, whose midpoint repair is part of the
-    /// method).
+    /// barrier refuses out-of-box points, on CMA-ES, which maps its samples into the box, nor on
+    /// L-SHADE, whose midpoint repair is part of the method).
     #[must_use]
     pub fn with_boundary(self, boundary: BoundaryHandling) -> Self {
         match self {
