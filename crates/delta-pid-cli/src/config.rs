@@ -208,7 +208,7 @@ impl RobotConfig {
 /// beyond the paper `[optimizer.jde]` (population, tau1, tau2, f_lower, f_upper, f_initial,
 /// cr_initial, boundary, constraints), `[optimizer.lshade]` (population, memory_size, p,
 /// archive_rate, max_evaluations, constraints) and `[optimizer.cmaes]` (population, sigma,
-/// restarts, active).
+/// restarts, active, eigen_schedule: `"lazy"`, the default, or `"tutorial"`).
 /// Boundary handling: `"clamp"`, `"reflect"` or `"resample"`; constraint handling: `"deb"` or
 /// `{ resample = { max_retries = 20 } }` (the paper's steps 2, 6, 13); DE strategy:
 /// `"rand1-bin"`, `"best1-bin"` or `"current-to-best1-bin"`; PSO-DE order: `"asynchronous"`
