@@ -1320,7 +1320,8 @@ mod tests {
     fn jde_lshade_cmaes_sections_reach_the_algorithm() {
         let c = Config::from_toml_str(
             "[optimizer]\nalgorithm = \"jde\"\n[optimizer.jde]\npopulation = 30\ntau1 = 0.2\n\
-             [optimizer.lshade]\nmemory_size = 5\n[optimizer.cmaes]\nsigma = 0.2\nrestarts = 2\n",
+             [optimizer.lshade]\nmemory_size = 5\n[optimizer.cmaes]\nsigma = 0.2\nrestarts = 2\n\
+             eigen_schedule = \"tutorial\"\n",
         )
         .unwrap();
         let jde = Jde::default()
@@ -1334,7 +1335,11 @@ mod tests {
             c.optimizer.settings_of(Lshade::default().into()),
             lshade.into()
         );
-        let cmaes = CmaEs::default().with_sigma(0.2).unwrap().with_restarts(2);
+        let cmaes = CmaEs::default()
+            .with_sigma(0.2)
+            .unwrap()
+            .with_restarts(2)
+            .with_eigen_schedule(delta_pid::swarm_opt::EigenSchedule::Tutorial);
         assert_eq!(
             c.optimizer.settings_of(CmaEs::default().into()),
             cmaes.into()
