@@ -15,8 +15,8 @@ use crate::response::FrequencyResponse;
 use core::f64::consts::PI;
 use num_complex::Complex64;
 
-/// Capacity of a [`Crossings`] set.
-pub const MAX_CROSSINGS: usize = 16;
+/// How many crossings a [`Crossings`] set holds without allocating (more spill to the heap).
+pub const INLINE_CROSSINGS: usize = 16;
 
 /// S(jω) = 1/(1 + L(jω)).
 #[inline]
@@ -69,11 +69,22 @@ impl Crossing {
     }
 }
 
-/// A fixed-capacity, allocation-free set of crossings, sorted by frequency.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A set of crossings, sorted by frequency, without a capacity: the first
+/// [`INLINE_CROSSINGS`] are stored inline (no allocation, which covers every rational loop of
+/// ordinary order), further ones spill to the heap (a delayed loop crosses −180° about
+/// ω_max·L/(2π) times).
+#[derive(Debug, Clone)]
 pub struct Crossings {
-    items: [Crossing; MAX_CROSSINGS],
+    items: [Crossing; INLINE_CROSSINGS],
     len: usize,
+    /// Every crossing, once there are more than [`INLINE_CROSSINGS`] (empty until then).
+    spilled: Vec<Crossing>,
+}
+
+impl PartialEq for Crossings {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
 }
 
 impl Default for Crossings {
@@ -83,8 +94,9 @@ impl Default for Crossings {
                 omega: 0.0,
                 magnitude: 0.0,
                 phase: 0.0,
-            }; MAX_CROSSINGS],
+            }; INLINE_CROSSINGS],
             len: 0,
+            spilled: Vec::new(),
         }
     }
 }
@@ -93,27 +105,33 @@ impl Crossings {
     /// The crossings as a slice, by increasing frequency.
     #[must_use]
     pub fn as_slice(&self) -> &[Crossing] {
-        &self.items[..self.len]
+        if self.spilled.is_empty() {
+            &self.items[..self.len]
+        } else {
+            &self.spilled
+        }
     }
     /// How many.
     #[must_use]
     pub fn len(&self) -> usize {
-        self.len
+        self.as_slice().len()
     }
     /// `true` when there is none.
     #[must_use]
     pub fn is_empty(&self) -> bool {
-        self.len == 0
+        self.len() == 0
     }
-    pub(crate) fn push(&mut self, c: Crossing) -> Result<()> {
-        if self.len == MAX_CROSSINGS {
-            return Err(FreqSpecError::TooManyCrossings {
-                capacity: MAX_CROSSINGS,
-            });
+    pub(crate) fn push(&mut self, c: Crossing) {
+        if !self.spilled.is_empty() {
+            self.spilled.push(c);
+        } else if self.len < INLINE_CROSSINGS {
+            self.items[self.len] = c;
+            self.len += 1;
+        } else {
+            self.spilled.reserve(4 * INLINE_CROSSINGS);
+            self.spilled.extend_from_slice(&self.items);
+            self.spilled.push(c);
         }
-        self.items[self.len] = c;
-        self.len += 1;
-        Ok(())
     }
     /// The crossing with the smallest phase margin (for gain crossovers).
     #[must_use]
@@ -389,6 +407,14 @@ impl FrequencyGrid {
         self.points_per_decade
     }
 
+    /// The number of steps of the walk over [lo, hi] (at most 1/points_per_decade decade each).
+    pub(crate) fn steps(&self, lo: f64, hi: f64) -> usize {
+        let (ul, uh) = (lo.ln(), hi.ln());
+        (((uh - ul) / core::f64::consts::LN_10) * f64::from(self.points_per_decade))
+            .ceil()
+            .max(1.0) as usize
+    }
+
     /// Walks ln ω over [lo, hi] in steps of at most 1/points_per_decade decade, calling
     /// `visit(u_prev, u)` for each step (u = ln ω).
     pub(crate) fn walk(
@@ -414,10 +440,13 @@ impl FrequencyGrid {
     /// All gain crossovers (|L(jω)| = 1) in the grid's range, by increasing frequency.
     ///
     /// # Errors
-    /// [`FreqSpecError::NonFinite`] if L evaluates to NaN, [`FreqSpecError::TooManyCrossings`].
+    /// [`FreqSpecError::NonFinite`] if L evaluates to NaN.
     pub fn gain_crossovers<L: FrequencyResponse + ?Sized>(&self, l: &L) -> Result<Crossings> {
         let mut out = Crossings::default();
-        self.for_each_gain_crossover(l, |c| out.push(c))?;
+        self.for_each_gain_crossover(l, |c| {
+            out.push(c);
+            Ok(())
+        })?;
         Ok(out)
     }
 
@@ -477,7 +506,10 @@ impl FrequencyGrid {
     /// As [`FrequencyGrid::gain_crossovers`].
     pub fn phase_crossovers<L: FrequencyResponse + ?Sized>(&self, l: &L) -> Result<Crossings> {
         let mut out = Crossings::default();
-        self.for_each_phase_crossover(l, 0.0, |c| out.push(c))?;
+        self.for_each_phase_crossover(l, 0.0, |c| {
+            out.push(c);
+            Ok(())
+        })?;
         Ok(out)
     }
 
@@ -503,8 +535,9 @@ impl FrequencyGrid {
             if ka != kb && !skip(a, b) {
                 // One integer level k between the two samples (several if the phase jumps).
                 let (lo_k, hi_k) = if ka < kb { (ka + 1, kb) } else { (kb + 1, ka) };
-                for k in lo_k..=hi_k {
-                    let k = k as f64;
+                // By increasing ω: up the levels for a rising phase, down them for a falling one.
+                for i in 0..=hi_k - lo_k {
+                    let k = (if ka < kb { lo_k + i } else { hi_k - i }) as f64;
                     let h = |u: f64| q(u) - k;
                     let (ha, hb) = (q_prev - k, qb - k);
                     let u = if hb == 0.0 {
@@ -532,9 +565,27 @@ impl FrequencyGrid {
     /// # Errors
     /// As [`FrequencyGrid::gain_crossovers`].
     pub fn margins<L: FrequencyResponse + ?Sized>(&self, l: &L) -> Result<Margins> {
+        // The worst crossings as they stream past (the first of equals, as
+        // `Crossings::worst_*`): no list, so a delayed loop's many phase crossovers allocate
+        // nothing either.
+        let mut phase_margin: Option<Crossing> = None;
+        self.for_each_gain_crossover(l, |c| {
+            if phase_margin.is_none_or(|w| c.phase.total_cmp(&w.phase).is_lt()) {
+                phase_margin = Some(c);
+            }
+            Ok(())
+        })?;
+        let mut gain_margin: Option<Crossing> = None;
+        let closeness = |c: &Crossing| c.magnitude.ln().abs();
+        self.for_each_phase_crossover(l, 0.0, |c| {
+            if gain_margin.is_none_or(|w| closeness(&c).total_cmp(&closeness(&w)).is_lt()) {
+                gain_margin = Some(c);
+            }
+            Ok(())
+        })?;
         Ok(Margins {
-            phase_margin: self.gain_crossovers(l)?.worst_phase_margin(),
-            gain_margin: self.phase_crossovers(l)?.worst_gain_margin(),
+            phase_margin,
+            gain_margin,
         })
     }
 
@@ -707,8 +758,7 @@ mod tests {
                 omega,
                 magnitude,
                 phase,
-            })
-            .unwrap();
+            });
         }
         // GM 0.2 (−14 dB) vs GM 2 (+6 dB): the latter is nearer 0 dB.
         assert_relative_eq!(c.worst_gain_margin().unwrap().omega, 10.0);
@@ -718,28 +768,36 @@ mod tests {
                 omega,
                 magnitude: 1.0,
                 phase,
-            })
-            .unwrap();
+            });
         }
         assert_relative_eq!(g.worst_phase_margin().unwrap().omega, 2.0);
-        for _ in 3..MAX_CROSSINGS {
-            g.push(Crossing {
-                omega: 4.0,
-                magnitude: 1.0,
-                phase: 0.0,
-            })
-            .unwrap();
+    }
+
+    #[test]
+    fn crossings_spill_past_the_inline_storage() {
+        let mut c = Crossings::default();
+        let at = |k: usize| Crossing {
+            omega: k as f64,
+            magnitude: 1.0,
+            phase: -(k as f64),
+        };
+        for k in 0..3 * INLINE_CROSSINGS + 1 {
+            c.push(at(k));
+            assert_eq!(c.len(), k + 1);
+            assert_eq!(c.as_slice()[k], at(k));
         }
-        assert!(matches!(
-            g.push(Crossing {
-                omega: 5.0,
-                magnitude: 1.0,
-                phase: 0.0
-            }),
-            Err(FreqSpecError::TooManyCrossings {
-                capacity: MAX_CROSSINGS
-            })
-        ));
+        assert!(c.as_slice().iter().enumerate().all(|(k, x)| *x == at(k)));
+        assert_relative_eq!(
+            c.worst_phase_margin().unwrap().omega,
+            (3 * INLINE_CROSSINGS) as f64
+        );
+        let mut d = Crossings::default();
+        for k in 0..3 * INLINE_CROSSINGS + 1 {
+            d.push(at(k));
+        }
+        assert_eq!(c, d);
+        d.push(at(0));
+        assert_ne!(c, d);
     }
 
     #[test]

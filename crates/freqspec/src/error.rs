@@ -50,12 +50,6 @@ pub enum FreqSpecError {
         /// Upper end of the searched range (rad/s).
         omega_max: f64,
     },
-    /// More crossings than the fixed capacity of [`crate::Crossings`].
-    #[error("more than {capacity} crossings found; the loop is too oscillatory for this analysis")]
-    TooManyCrossings {
-        /// The capacity that was exceeded.
-        capacity: usize,
-    },
     /// A caller-provided buffer has the wrong length.
     #[error("buffer of length {provided} given where {required} values are written")]
     BufferLength {

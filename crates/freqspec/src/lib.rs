@@ -21,7 +21,7 @@ pub mod step;
 mod tf;
 
 pub use adrc::AdrcReferencePath;
-pub use analysis::{Crossing, Crossings, FrequencyGrid, Margins, Peak};
+pub use analysis::{Crossing, Crossings, FrequencyGrid, INLINE_CROSSINGS, Margins, Peak};
 pub use bode::{LogSpace, LoopPoint, LoopResponse, loop_response};
 /// The controller parameterisations (one crate owns them; re-exported here).
 pub use controllers;

@@ -217,6 +217,32 @@ impl MarginWorkspace {
         }
     }
 
+    /// Makes room for analysing loops on `grid` without allocating: its samples, and one
+    /// crossing of each kind per grid step (a loop with more crossings than grid steps is not
+    /// resolved by the grid anyway). Allocates only when the workspace is smaller.
+    ///
+    /// ```
+    /// use freqspec::{FrequencyGrid, MarginOptions, MarginWorkspace, TransferFunction};
+    /// let grid = FrequencyGrid::default();
+    /// let mut ws = MarginWorkspace::new();
+    /// ws.reserve(&grid);
+    /// let l = TransferFunction::new(&[1.0], &[1.0, 2.0, 1.0, 0.0])?;
+    /// assert_eq!(ws.analyze(&l, &grid, MarginOptions::default())?.gain_margins.len(), 1);
+    /// # Ok::<(), freqspec::FreqSpecError>(())
+    /// ```
+    pub fn reserve(&mut self, grid: &FrequencyGrid) {
+        let steps = grid.steps(grid.omega_min(), grid.omega_max());
+        let reserve = |v: &mut Vec<Crossing>| v.reserve(steps.saturating_sub(v.len()));
+        self.samples
+            .items
+            .reserve((steps + 1).saturating_sub(self.samples.items.len()));
+        reserve(&mut self.margins.gain_margins);
+        reserve(&mut self.margins.phase_margins);
+        self.margins
+            .delay_margins
+            .reserve(steps.saturating_sub(self.margins.delay_margins.len()));
+    }
+
     /// Everything [`all_margins`] measures, into this workspace's storage: L is evaluated once
     /// on the grid's points; the crossings, the peaks and — for loops checked by the Nyquist
     /// criterion — the winding number are derived from those samples, with fresh evaluations
@@ -491,8 +517,9 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
             continue;
         }
         let (lo_k, hi_k) = if ka < kb { (ka + 1, kb) } else { (kb + 1, ka) };
-        for k in lo_k..=hi_k {
-            let k = k as f64;
+        // By increasing ω: up the levels for a rising phase, down them for a falling one.
+        for i in 0..=hi_k - lo_k {
+            let k = (if ka < kb { lo_k + i } else { hi_k - i }) as f64;
             let (ha, hb) = (qa - k, qb - k);
             let u = if hb == 0.0 {
                 ub

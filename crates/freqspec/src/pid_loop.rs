@@ -159,8 +159,8 @@ impl PidLoop {
         let mut out = Crossings::default();
         for &x in roots.iter().take(n) {
             let omega = x.sqrt();
-            // Cannot overflow the capacity: at most 4 roots.
-            let _ = out.push(Crossing {
+            // At most 4 roots: inline, no allocation.
+            out.push(Crossing {
                 omega,
                 magnitude: self.magnitude(omega),
                 phase: self.phase(omega),
