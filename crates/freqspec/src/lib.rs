@@ -51,6 +51,7 @@ pub use spec::{
     Constraint, ConstraintKind, Constraints, LoopSpec, LoopSpecBuilder, MAX_CONSTRAINTS, SpecReport,
 };
 pub use step::{
-    MAX_STEP_SAMPLES, StepMetrics, StepOptions, StepResponse, load_disturbance_step, reference_step,
+    MAX_STEP_SAMPLES, StepInput, StepMetrics, StepOptions, StepResponse, StepWorkspace,
+    load_disturbance_step, reference_step,
 };
 pub use tf::TransferFunction;

@@ -22,20 +22,27 @@ use num_complex::Complex64;
 
 /// Sum of two polynomials given highest power first (aligned at the constant term).
 pub(crate) fn add_desc(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = Vec::new();
+    add_desc_into(a, b, &mut out);
+    out
+}
+
+/// [`add_desc`] into `out` (resized).
+pub(crate) fn add_desc_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
     let n = a.len().max(b.len());
-    let mut out = vec![0.0; n];
+    out.clear();
+    out.resize(n, 0.0);
     for (i, c) in a.iter().enumerate() {
         out[n - a.len() + i] += c;
     }
     for (i, c) in b.iter().enumerate() {
         out[n - b.len() + i] += c;
     }
-    out
 }
 
 /// Removes the common factor sᵏ (common trailing zeros) of a numerator and denominator, highest
 /// power first. A zero numerator is left alone.
-fn cancel_origin(num: &mut Vec<f64>, den: &mut Vec<f64>) {
+pub(crate) fn cancel_origin(num: &mut Vec<f64>, den: &mut Vec<f64>) {
     let zeros = |p: &[f64]| p.iter().rev().take_while(|&&c| c == 0.0).count();
     let (zn, zd) = (zeros(num), zeros(den));
     if zn == num.len() || zd == den.len() {

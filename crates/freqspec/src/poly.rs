@@ -38,17 +38,61 @@ pub(crate) fn horner_asc(p: &[f64], x: f64) -> f64 {
     p.iter().rev().fold(0.0, |acc, &c| acc * x + c)
 }
 
+/// Reusable storage of [`complex_roots_desc_into`] (allocation-free once it has seen a
+/// polynomial of the degree at hand).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub(crate) struct RootScratch {
+    monic: Vec<f64>,
+    dmonic: Vec<f64>,
+    done: Vec<bool>,
+    members: Vec<usize>,
+    d: Vec<f64>,
+    dd: Vec<f64>,
+    used: Vec<bool>,
+}
+
+impl RootScratch {
+    /// Capacity for polynomials of `degree` (no allocation for them afterwards).
+    pub(crate) fn reserve(&mut self, degree: usize) {
+        let n = degree + 1;
+        for v in [&mut self.monic, &mut self.dmonic, &mut self.d, &mut self.dd] {
+            v.reserve(n.saturating_sub(v.len()));
+        }
+        for v in [&mut self.done, &mut self.used] {
+            v.reserve(n.saturating_sub(v.len()));
+        }
+        self.members.reserve(n.saturating_sub(self.members.len()));
+    }
+}
+
 /// All complex roots of a polynomial given highest power first, whose leading coefficient is
 /// non-zero. Aberth–Ehrlich iteration followed by Newton polishing; conjugate pairs are made exact
 /// and near-real roots are made real, so callers can rely on the symmetry.
 pub(crate) fn complex_roots_desc(p: &[f64]) -> Vec<Complex64> {
+    let mut z = Vec::new();
+    complex_roots_desc_into(p, &mut RootScratch::default(), &mut z);
+    z
+}
+
+/// [`complex_roots_desc`] into `z` (cleared first), with the storage of `scratch`: the same
+/// roots, bit for bit.
+pub(crate) fn complex_roots_desc_into(
+    p: &[f64],
+    scratch: &mut RootScratch,
+    z: &mut Vec<Complex64>,
+) {
+    z.clear();
     let n = p.len().saturating_sub(1);
     if n == 0 {
-        return Vec::new();
+        return;
     }
     let lead = p[0];
-    let monic: Vec<f64> = p.iter().map(|c| c / lead).collect();
-    let dmonic: Vec<f64> = (0..n).map(|k| monic[k] * (n - k) as f64).collect();
+    let monic = &mut scratch.monic;
+    monic.clear();
+    monic.extend(p.iter().map(|c| c / lead));
+    let dmonic = &mut scratch.dmonic;
+    dmonic.clear();
+    dmonic.extend((0..n).map(|k| monic[k] * (n - k) as f64));
     // Initial guesses on a circle of the Fujiwara-like radius, rotated off the real axis.
     let radius = monic[1..]
         .iter()
@@ -56,17 +100,15 @@ pub(crate) fn complex_roots_desc(p: &[f64]) -> Vec<Complex64> {
         .map(|(k, c)| c.abs().powf(1.0 / (k as f64 + 1.0)))
         .fold(0.0_f64, f64::max)
         .max(1e-3);
-    let mut z: Vec<Complex64> = (0..n)
-        .map(|k| {
-            let angle = 2.0 * core::f64::consts::PI * (k as f64) / (n as f64) + 0.4;
-            Complex64::from_polar(radius, angle)
-        })
-        .collect();
+    z.extend((0..n).map(|k| {
+        let angle = 2.0 * core::f64::consts::PI * (k as f64) / (n as f64) + 0.4;
+        Complex64::from_polar(radius, angle)
+    }));
     for _ in 0..800 {
         let mut biggest = 0.0_f64;
         for i in 0..n {
-            let pv = horner_desc(&monic, z[i]);
-            let dv = horner_desc(&dmonic, z[i]);
+            let pv = horner_desc(monic, z[i]);
+            let dv = horner_desc(dmonic, z[i]);
             if pv.norm() == 0.0 {
                 continue;
             }
@@ -88,34 +130,43 @@ pub(crate) fn complex_roots_desc(p: &[f64]) -> Vec<Complex64> {
         }
     }
     // Newton polish on the monic polynomial.
-    for zi in &mut z {
+    for zi in z.iter_mut() {
         for _ in 0..3 {
-            let pv = horner_desc(&monic, *zi);
-            let dv = horner_desc(&dmonic, *zi);
+            let pv = horner_desc(monic, *zi);
+            let dv = horner_desc(dmonic, *zi);
             let step = pv / dv;
             if step.is_finite() && step.norm() < 1e-3 * zi.norm().max(1e-12) {
                 *zi -= step;
             }
         }
     }
-    average_clusters(&mut z, &monic);
-    symmetrize(&mut z);
-    z
+    average_clusters(z, scratch);
+    symmetrize(z, &mut scratch.used);
 }
 
 /// Replaces each cluster of m roots closer than 1e-6 relative (the scatter of an m-fold root is
 /// ~eps^(1/m)) by one m-fold root: the cluster mean refined by Newton's method on the (m−1)-th
-/// derivative of `p` (highest power first), of which an m-fold root of `p` is a simple root.
-fn average_clusters(z: &mut [Complex64], p: &[f64]) {
+/// derivative of `p` (`scratch.monic`, highest power first), of which an m-fold root of `p` is
+/// a simple root.
+fn average_clusters(z: &mut [Complex64], scratch: &mut RootScratch) {
     let n = z.len();
-    let mut done = vec![false; n];
+    let RootScratch {
+        monic: p,
+        done,
+        members,
+        d,
+        dd,
+        ..
+    } = scratch;
+    done.clear();
+    done.resize(n, false);
     for i in 0..n {
         if done[i] {
             continue;
         }
         let tol = 1e-6 * z[i].norm().max(1e-300);
         let mut sum = Complex64::new(0.0, 0.0);
-        let mut members = Vec::new();
+        members.clear();
         for j in i..n {
             if !done[j] && (z[j] - z[i]).norm() <= tol {
                 sum += z[j];
@@ -125,21 +176,26 @@ fn average_clusters(z: &mut [Complex64], p: &[f64]) {
         let m = members.len();
         let mut mean = sum / m as f64;
         if m > 1 {
-            let mut d = p.to_vec();
+            d.clear();
+            d.extend_from_slice(p);
             for _ in 0..m - 1 {
                 let deg = d.len() - 1;
-                d = (0..deg).map(|k| d[k] * (deg - k) as f64).collect();
+                for (k, dk) in d.iter_mut().enumerate().take(deg) {
+                    *dk *= (deg - k) as f64;
+                }
+                d.truncate(deg);
             }
             let deg = d.len() - 1;
-            let dd: Vec<f64> = (0..deg).map(|k| d[k] * (deg - k) as f64).collect();
+            dd.clear();
+            dd.extend((0..deg).map(|k| d[k] * (deg - k) as f64));
             for _ in 0..5 {
-                let step = horner_desc(&d, mean) / horner_desc(&dd, mean);
+                let step = horner_desc(d, mean) / horner_desc(dd, mean);
                 if step.is_finite() && step.norm() <= tol {
                     mean -= step;
                 }
             }
         }
-        for j in members {
+        for &j in members.iter() {
             z[j] = mean;
             done[j] = true;
         }
@@ -147,14 +203,15 @@ fn average_clusters(z: &mut [Complex64], p: &[f64]) {
 }
 
 /// Makes near-real roots real and pairs the rest into exact conjugates.
-fn symmetrize(z: &mut [Complex64]) {
+fn symmetrize(z: &mut [Complex64], used: &mut Vec<bool>) {
     let n = z.len();
     for zi in z.iter_mut() {
         if zi.im.abs() <= 1e-7 * zi.norm().max(1e-300) {
             zi.im = 0.0;
         }
     }
-    let mut used = vec![false; n];
+    used.clear();
+    used.resize(n, false);
     for i in 0..n {
         if used[i] || zi_is_real(z[i]) {
             continue;

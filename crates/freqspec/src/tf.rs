@@ -1,7 +1,7 @@
 //! Rational transfer functions with real polynomial numerator and denominator.
 
 use crate::error::{FreqSpecError, Result};
-use crate::poly::{complex_roots_desc, horner_desc};
+use crate::poly::{RootScratch, complex_roots_desc_into, horner_desc};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability, root_phase};
 use core::f64::consts::PI;
 use num_complex::Complex64;
@@ -46,16 +46,22 @@ fn trim(which: &'static str, p: &[f64]) -> Result<Vec<f64>> {
 
 /// Roots, splitting off exact roots at the origin (trailing zero coefficients) first.
 fn roots(p: &[f64]) -> Vec<Complex64> {
+    let mut r = Vec::new();
+    roots_into(p, &mut RootScratch::default(), &mut r);
+    r
+}
+
+/// The roots of `roots` into `out` with the storage of `scratch`: the same, bit for bit.
+pub(crate) fn roots_into(p: &[f64], scratch: &mut RootScratch, out: &mut Vec<Complex64>) {
     let mut end = p.len();
     while end > 1 && p[end - 1] == 0.0 {
         end -= 1;
     }
-    let mut r = complex_roots_desc(&p[..end]);
-    r.extend(core::iter::repeat_n(
+    complex_roots_desc_into(&p[..end], scratch, out);
+    out.extend(core::iter::repeat_n(
         Complex64::new(0.0, 0.0),
         p.len() - end,
     ));
-    r
 }
 
 /// Serialized form: the two coefficient lists (roots are recomputed on deserialization).
@@ -172,13 +178,20 @@ impl TransferFunction {
 
 /// Polynomial product (any consistent coefficient order).
 pub(crate) fn convolve(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
+    let mut out = Vec::new();
+    convolve_into(a, b, &mut out);
+    out
+}
+
+/// [`convolve`] into `out` (resized).
+pub(crate) fn convolve_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
+    out.clear();
+    out.resize(a.len() + b.len() - 1, 0.0);
     for (i, x) in a.iter().enumerate() {
         for (j, y) in b.iter().enumerate() {
             out[i + j] += x * y;
         }
     }
-    out
 }
 
 impl FrequencyResponse for TransferFunction {

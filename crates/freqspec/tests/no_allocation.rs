@@ -101,4 +101,61 @@ fn evaluations_do_not_allocate() {
     }
     let stats = region.change();
     assert_eq!(stats.allocations + stats.reallocations, 0, "{stats:?}");
+
+    step_metrics_do_not_allocate(&plant);
+    delayed_margins_do_not_allocate();
+}
+
+/// Issue 11: the step-response metrics of a loop in a `StepWorkspace` sized for its order, for
+/// controllers whose responses need very different numbers of samples (no sample is stored),
+/// a Padé(8) delay, both inputs and an unstable loop (an error, not an allocation).
+fn step_metrics_do_not_allocate(plant: &TransferFunction) {
+    use freqspec::{StepInput, StepOptions, StepWorkspace};
+    let pade = plant.with_pade_delay(0.5, 8).unwrap();
+    let opts = StepOptions::new();
+    let mut ws = StepWorkspace::with_order(pade.denominator().len() + 1);
+    let controllers: [([f64; 3], [f64; 3]); 4] = [
+        ([1.0, 2.0, 1.0], [0.05, 1.0, 0.0]),
+        ([0.0, 1.0, 0.4], [0.0, 1.0, 0.0]),
+        ([0.3, 1.5, 0.4], [0.003, 1.0, 0.0]),
+        ([2.0, 9.0, 6.0], [0.05, 1.0, 0.0]), // unstable
+    ];
+    let region = Region::new(GLOBAL);
+    let mut samples = 0usize;
+    for g in [plant, &pade] {
+        for (num, den) in &controllers {
+            for input in [StepInput::Reference, StepInput::LoadDisturbance] {
+                let r = ws.loop_step(
+                    input,
+                    [black_box(num), den],
+                    [g.numerator(), g.denominator()],
+                    &opts,
+                    |t, y| {
+                        black_box((t, y));
+                        samples += 1;
+                    },
+                );
+                black_box(r.ok());
+            }
+        }
+    }
+    let stats = region.change();
+    assert_eq!(stats.allocations + stats.reallocations, 0, "{stats:?}");
+    assert!(samples > 10_000, "{samples}");
+}
+
+/// Issue 11: worst margins of a delayed loop on the default grid (80 000 phase crossovers,
+/// streamed) allocate nothing.
+fn delayed_margins_do_not_allocate() {
+    let plant = TransferFunction::new(&[1.0], &[1.0, 1.0])
+        .unwrap()
+        .with_delay(0.5)
+        .unwrap();
+    let l = Series::new(StandardPid::new(1.0, 1.0, 0.1, 0.01).unwrap(), plant);
+    let grid = FrequencyGrid::default();
+    let region = Region::new(GLOBAL);
+    let m = grid.margins(black_box(&l)).unwrap();
+    let stats = region.change();
+    assert_eq!(stats.allocations + stats.reallocations, 0, "{stats:?}");
+    assert!(m.gain_margin.is_some() && m.phase_margin.is_some());
 }
