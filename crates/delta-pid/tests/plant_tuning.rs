@@ -412,3 +412,166 @@ fn time_domain_objectives_match_the_closed_forms_of_a_first_order_loop() {
         assert!(g.iter().all(|&v| v < 0.0), "{g:?}");
     }
 }
+
+/// The objective values as the convenience API computes them: `TransferFunction::from_pid`,
+/// freqspec's `load_disturbance_step` / `reference_step` and `StepResponse::metrics`, the ITAE by
+/// composite Simpson over the stored samples (the facade's rule before it streamed them).
+fn objective_by_the_convenience_api(
+    objective: PlantObjective,
+    c: delta_pid::controllers::StandardPid,
+    plant: &TransferFunction,
+) -> f64 {
+    use delta_pid::freqspec::{StepOptions, load_disturbance_step, reference_step};
+    let ctf = TransferFunction::from_pid(c).unwrap();
+    let opts = StepOptions::new();
+    let load = matches!(
+        objective,
+        PlantObjective::LoadIae | PlantObjective::LoadItae
+    );
+    let r = if load {
+        load_disturbance_step(&ctf, plant, &opts)
+    } else {
+        reference_step(&ctf, plant, &opts)
+    }
+    .unwrap();
+    let m = r.metrics().unwrap();
+    if matches!(objective, PlantObjective::LoadIae | PlantObjective::StepIae) {
+        return m.iae;
+    }
+    let (t, y) = (r.time(), r.output());
+    let f = |k: usize| t[k] * (y[k] - m.final_value).abs();
+    let (mut sum, mut k) = (0.0, 0);
+    while k + 1 < t.len() {
+        let h = t[k + 1] - t[k];
+        if k + 2 < t.len() && ((t[k + 2] - t[k + 1]) - h).abs() <= 1e-9 * h {
+            sum += h / 3.0 * (f(k) + 4.0 * f(k + 1) + f(k + 2));
+            k += 2;
+        } else {
+            sum += 0.5 * h * (f(k) + f(k + 1));
+            k += 1;
+        }
+    }
+    sum
+}
+
+#[test]
+fn time_domain_objectives_are_freqspecs_step_metrics_bit_for_bit() {
+    // The facade evaluates them in a per-thread StepWorkspace (no allocation); the values are
+    // the convenience API's, bit for bit, for delayed (Padé(8)) and rational plants, PI and PID.
+    let third = tf(&[1.0], &[1.0, 3.0, 3.0, 1.0]);
+    let first = tf(&[1.0], &[1.0, 1.0]);
+    let mut compared = 0;
+    for (rational, delay) in [(first, 0.5), (third, 0.0), (tf(&[2.0], &[4.0, 1.0]), 1.0)] {
+        let tuning = TuningPlant::new(rational.clone(), delay).unwrap();
+        let pade = if delay > 0.0 {
+            rational.with_pade_delay(delay, 8).unwrap()
+        } else {
+            rational
+        };
+        for objective in [
+            PlantObjective::LoadIae,
+            PlantObjective::StepIae,
+            PlantObjective::LoadItae,
+            PlantObjective::StepItae,
+        ] {
+            for (form, points) in [
+                (PidForm::Pi, &[[0.0, 0.0, 0.0], [-0.5, 0.3, 0.0]][..]),
+                (PidForm::Pid, &[[0.0, 0.0, -2.0], [0.4, 0.5, -1.2]][..]),
+            ] {
+                let p = plant_problem(
+                    tuning.clone(),
+                    form,
+                    WIDE,
+                    FilterRule::Eq23,
+                    &[PlantSpec::PeakSensitivity { max: 2.5 }],
+                    objective,
+                    grid(),
+                )
+                .unwrap();
+                for x in points {
+                    let x = &x[..form.dimension()];
+                    let mut g = [0.0; 2];
+                    let cost = p.evaluate(x, &mut g);
+                    let r = p.report(x).unwrap();
+                    assert!(r.stability.is_stable(), "{x:?}");
+                    let expected = objective_by_the_convenience_api(objective, r.controller, &pade);
+                    assert_eq!(cost.to_bits(), expected.to_bits(), "{objective:?} {x:?}");
+                    assert_eq!(r.cost.to_bits(), expected.to_bits());
+                    compared += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(compared, 48);
+}
+
+#[test]
+fn the_gain_margin_spec_is_freqspecs_all_margins() {
+    // The GM constraint comes from freqspec's MarginWorkspace (per-thread scratch): the smallest
+    // gain margin in dB of `all_margins` on the problem's grid, bit for bit.
+    use delta_pid::freqspec::{MarginOptions, Series, all_margins};
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pid,
+        WIDE,
+        FilterRule::Eq23,
+        &[PlantSpec::GainMargin { min_db: 6.0 }],
+        PlantObjective::LoadIae,
+        grid(),
+    )
+    .unwrap();
+    for x in [[0.0, 0.0, -2.0], [0.5, 0.7, -1.5], [-1.0, 0.2, -3.0]] {
+        let r = p.report(&x).unwrap();
+        let l = Series::new(r.controller, fopdt().as_delayed().clone());
+        let m = all_margins(
+            &delta_pid::freqspec::Unchecked(l),
+            &grid(),
+            MarginOptions::default(),
+        )
+        .unwrap();
+        let worst = m
+            .gain_margins_db()
+            .map(|(db, _)| db)
+            .reduce(f64::min)
+            .unwrap();
+        assert_eq!(
+            r.spec("gm").unwrap().value.unwrap().to_bits(),
+            worst.to_bits()
+        );
+    }
+}
+
+#[test]
+fn a_time_domain_tune_with_a_gain_margin_is_bit_identical_serial_and_parallel() {
+    // The per-thread scratch (MarginWorkspace, StepWorkspace) carries no state into results.
+    let p = plant_problem(
+        fopdt(),
+        PidForm::Pid,
+        WIDE,
+        FilterRule::Eq23,
+        &[
+            PlantSpec::GainMargin { min_db: 6.0 },
+            PlantSpec::PeakSensitivity { max: 1.6 },
+        ],
+        PlantObjective::LoadItae,
+        grid(),
+    )
+    .unwrap();
+    let algorithm = AnyAlgorithm::from(PsoDe::TABLE_II)
+        .with_population(8)
+        .unwrap();
+    let serial = Runner::new(&p, algorithm)
+        .seed(5)
+        .max_generations(3)
+        .run()
+        .unwrap();
+    let parallel = Runner::new(Parallel(&p), algorithm)
+        .seed(5)
+        .max_generations(3)
+        .run()
+        .unwrap();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&serial.x), bits(&parallel.x));
+    assert_eq!(serial.objective.to_bits(), parallel.objective.to_bits());
+    assert_eq!(serial.history, parallel.history);
+}

@@ -1,9 +1,10 @@
-//! One evaluation of the any-plant tuning problem (issue 11) with the flat-phase objective and
-//! every spec of the menu allocates nothing, for a delayed plant (Nyquist stability) and a
-//! rational one (Routh), feasible, infeasible and unstable points alike. The time-domain
-//! objectives (load-iae, step-iae) are not covered: freqspec's step code allocates (see
-//! `tuning::PlantTuning`'s docs). Counted with an instrumented global allocator, without the
-//! libtest harness (no other thread runs); it fails by panicking.
+//! One evaluation of the any-plant tuning problem (issue 11) with every objective (flat-phase,
+//! load- and setpoint-step IAE and ITAE) and every spec of the menu allocates nothing once the
+//! thread's scratch is warm, for a delayed plant (Nyquist stability, Padé(8) in the time domain)
+//! and a rational one (Routh), feasible, infeasible and unstable points alike — the warm-up uses
+//! other points than the counted ones, whose step responses need other numbers of samples.
+//! Counted with an instrumented global allocator, without the libtest harness (no other thread
+//! runs); it fails by panicking.
 
 mod plant_fixtures;
 
@@ -26,40 +27,55 @@ fn main() {
     let grid = FrequencyGrid::new(1e-3, 1e3, 40).expect("grid");
     let bounds = PidBox::around(1.0, 1.0);
     let mut evaluations = 0;
-    for (num, den, delay) in [
-        (&[1.0][..], &[1.0, 1.0][..], 0.5),
-        (&[1.0][..], &[1.0, 3.0, 3.0, 1.0][..], 0.0),
+    for objective in [
+        PlantObjective::FlatPhase,
+        PlantObjective::LoadIae,
+        PlantObjective::StepIae,
+        PlantObjective::LoadItae,
+        PlantObjective::StepItae,
     ] {
-        let plant =
-            TuningPlant::new(TransferFunction::new(num, den).expect("tf"), delay).expect("plant");
-        let p = plant_problem(
-            plant,
-            PidForm::Pid,
-            bounds,
-            FilterRule::Eq23,
-            &specs,
-            PlantObjective::FlatPhase,
-            grid,
-        )
-        .expect("problem");
-        let mut g = [0.0; 9];
-        let points = [
-            [0.0, 0.0, -2.0],  // Kp = 1, Ti = 1, Td = 0.135
-            [2.0, -1.0, -1.0], // large gain: unstable
-            [-4.0, 3.0, -6.0], // tiny gain: no crossover
-            [0.5, 0.7, -1.5],
-        ];
-        let region = Region::new(GLOBAL);
-        for x in &points {
-            std::hint::black_box(p.evaluate(x, &mut g));
-            evaluations += 1;
+        for (num, den, delay) in [
+            (&[1.0][..], &[1.0, 1.0][..], 0.5),
+            (&[1.0][..], &[1.0, 3.0, 3.0, 1.0][..], 0.0),
+        ] {
+            let plant = TuningPlant::new(TransferFunction::new(num, den).expect("tf"), delay)
+                .expect("plant");
+            let p = plant_problem(
+                plant,
+                PidForm::Pid,
+                bounds,
+                FilterRule::Eq23,
+                &specs,
+                objective,
+                grid,
+            )
+            .expect("problem");
+            let mut g = [0.0; 9];
+            // Warm the thread's scratch (and the problem) on one point.
+            std::hint::black_box(p.evaluate(&[0.1, 0.2, -2.5], &mut g));
+            let points = [
+                [0.0, 0.0, -2.0],  // Kp = 1, Ti = 1, Td = 0.135
+                [2.0, -1.0, -1.0], // large gain: unstable
+                [-4.0, 3.0, -6.0], // tiny gain: no crossover, a slow step response
+                [0.5, 0.7, -1.5],
+                [-1.0, 2.0, -4.0], // slow integral action: a long horizon
+            ];
+            let region = Region::new(GLOBAL);
+            let mut finite = 0;
+            for x in &points {
+                let f = std::hint::black_box(p.evaluate(x, &mut g));
+                finite += usize::from(f.is_finite());
+                evaluations += 1;
+            }
+            let change = region.change();
+            assert_eq!(
+                (change.allocations, change.reallocations),
+                (0, 0),
+                "the plant tuning objective {objective:?} allocated (plant {den:?}, delay {delay})"
+            );
+            // The time-domain objectives computed real step responses.
+            assert!(finite >= 3, "{objective:?}: {finite}");
         }
-        let change = region.change();
-        assert_eq!(
-            (change.allocations, change.reallocations),
-            (0, 0),
-            "the plant tuning objective allocated (plant {den:?}, delay {delay})"
-        );
     }
     println!("plant_tuning_no_allocation: 0 allocations in {evaluations} evaluations");
 }

@@ -51,24 +51,27 @@
 //!
 //! The time-domain objectives need integral action (PI, PID: otherwise the error does not vanish and its IAE is
 //! infinite). They are freqspec's exact step responses
-//! ([`load_disturbance_step`], [`reference_step`]: exact discretisation, automatic horizon) of the
+//! ([`load_disturbance_step`](crate::freqspec::load_disturbance_step), [`reference_step`](crate::freqspec::reference_step): exact discretisation, automatic horizon) of the
 //! loop with the delay replaced by its Padé approximant of order [`PlantTuning::pade_order`]
 //! (default [`DEFAULT_PADE_ORDER`] = 8); the frequency-domain specs use the exact delay.
 //!
 //! # Allocation
 //!
-//! The frequency-domain part of an evaluation (every spec, stability, the flat-phase cost) does not
-//! allocate (`tests/plant_tuning_no_allocation.rs`). The time-domain objectives do: freqspec's step
-//! code builds the closed loop, its poles and the sampled response on the heap.
+//! An evaluation allocates nothing once its thread's scratch is warm
+//! (`tests/plant_tuning_no_allocation.rs`, every objective): the frequency-domain part (every
+//! spec, stability, the flat-phase cost) works on the stack or in freqspec's
+//! [`MarginWorkspace`], the time-domain objectives in freqspec's [`StepWorkspace`] (no sample
+//! stored), both per thread, so a parallel batch gives the bits of a serial one.
 
 use core::f64::consts::PI;
+use std::cell::RefCell;
 
 use crate::Error;
 use crate::controllers::StandardPid;
 use crate::freqspec::{
-    Crossing, DelayedPlant, FrequencyGrid, FrequencyResponse, LoopMargins, MarginOptions, Series,
-    Stability, StepOptions, TransferFunction, all_margins, load_disturbance_step,
-    nyquist_stability, reference_step, routh_hurwitz,
+    Crossing, DelayedPlant, FrequencyGrid, FrequencyResponse, LoopMargins, MarginOptions,
+    MarginWorkspace, Series, Stability, StepInput, StepMetrics, StepOptions, StepWorkspace,
+    TransferFunction, Unchecked, all_margins, nyquist_stability, routh_hurwitz,
 };
 use crate::tuning::generic::unanalysable;
 use crate::tuning::generic::{Parameterisation, TuningObjective, TuningProblem, TuningReport};
@@ -77,9 +80,12 @@ use crate::tuning::problem::{FEASIBILITY_MARGIN, SearchScale};
 /// The Padé order of the time-domain objectives unless set ([`PlantTuning::with_pade_order`]).
 pub const DEFAULT_PADE_ORDER: usize = 8;
 
-/// Phase crossovers where |L| stays below this over a grid step are not searched (their gain
-/// margins exceed 80 dB), as freqspec's [`MarginOptions::default`].
-const GM_MAGNITUDE_FLOOR: f64 = 1e-4;
+thread_local! {
+    /// The margin analysis' storage of this thread ([`PlantTuning::worst_gain_margin_db`]).
+    static MARGIN_SCRATCH: RefCell<MarginWorkspace> = RefCell::new(MarginWorkspace::new());
+    /// The step responses' storage of this thread ([`PlantTuning::step_metrics`]).
+    static STEP_SCRATCH: RefCell<StepWorkspace> = RefCell::new(StepWorkspace::new());
+}
 
 /// Samples of the flat band of [`PlantSpec::FlatPhase`].
 const FLAT_BAND_SAMPLES: usize = 17;
@@ -809,7 +815,7 @@ impl PlantTuning {
                         None => (None, missing),
                     }
                 }
-                PlantSpec::GainMargin { min_db } => match self.worst_gain_margin_db(&l)? {
+                PlantSpec::GainMargin { min_db } => match self.worst_gain_margin_db(l)? {
                     Some(gm) => (Some(gm), gm - min_db),
                     // No phase crossover with |L| above the floor (GM > 80 dB, or none at
                     // all): satisfied by one unit of the bound.
@@ -854,59 +860,21 @@ impl PlantTuning {
     }
 
     /// The smallest gain margin (dB) over the phase crossovers where |L| ≥ 1e-4 (module docs):
-    /// a walk of the grid, the crossings of φ = −180° (mod 360°) bracketed by the samples of the
-    /// continuous phase and bisected (60 steps); a step whose |L| is below half the |L| of the
-    /// worst crossing so far is skipped. Allocation-free, no capacity.
-    fn worst_gain_margin_db<L: FrequencyResponse>(&self, l: &L) -> Result<Option<f64>, Error> {
-        let (lo, hi) = (self.grid.omega_min().ln(), self.grid.omega_max().ln());
-        let steps = (((hi - lo) / core::f64::consts::LN_10)
-            * f64::from(self.grid.points_per_decade()))
-        .ceil()
-        .max(1.0) as usize;
-        let du = (hi - lo) / steps as f64;
-        let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
-        let mag = |u: f64| l.magnitude(u.exp());
-        let mut worst: Option<f64> = None;
-        let (mut ua, mut qa, mut ma) = (lo, q(lo), mag(lo));
-        for k in 1..=steps {
-            let ub = if k == steps { hi } else { lo + du * k as f64 };
-            let (qb, mb) = (q(ub), mag(ub));
-            if !(qb.is_finite() && mb.is_finite()) {
-                return Err(Error::Spec(crate::freqspec::FreqSpecError::NonFinite {
-                    quantity: "L",
-                    omega: ub.exp(),
-                }));
-            }
-            // A crossing in this step cannot beat the worst one found when |L| is less than
-            // half of that crossing's |L| at both ends (one grid step: a smooth |L|).
-            let beaten = worst.is_some_and(|w| ma.max(mb) < 0.5 * 10f64.powf(-w / 20.0));
-            if (ma >= GM_MAGNITUDE_FLOOR || mb >= GM_MAGNITUDE_FLOOR)
-                && !beaten
-                && (qa.floor() - qb.floor()).abs() >= 0.5
-            {
-                // Every integer n between qa and qb: φ = −π + 2πn.
-                let (n_lo, n_hi) = (qa.min(qb).floor() + 1.0, qa.max(qb).floor());
-                let mut n = n_lo;
-                while n <= n_hi {
-                    // Falling phase: q(a) ≥ n > q(b); rising: q(a) < n ≤ q(b).
-                    let (mut a, mut b) = (ua, ub);
-                    let falling = qa > qb;
-                    for _ in 0..60 {
-                        let m = 0.5 * (a + b);
-                        if (q(m) >= n) == falling {
-                            a = m;
-                        } else {
-                            b = m;
-                        }
-                    }
-                    let gm = -20.0 * mag(0.5 * (a + b)).log10();
-                    worst = Some(worst.map_or(gm, |w: f64| w.min(gm)));
-                    n += 1.0;
-                }
-            }
-            (ua, qa, ma) = (ub, qb, mb);
-        }
-        Ok(worst)
+    /// freqspec's [`MarginWorkspace::analyze`] (with [`MarginOptions::default`]'s floor) in
+    /// per-thread scratch, reserved for the grid, so that an evaluation allocates nothing once
+    /// the thread's workspace is warm and a parallel batch gives the bits of a serial one (the
+    /// result depends on the loop and the grid only, never on the scratch's history).
+    fn worst_gain_margin_db<L: FrequencyResponse>(&self, l: L) -> Result<Option<f64>, Error> {
+        let worst = |ws: &mut MarginWorkspace| -> Result<Option<f64>, Error> {
+            ws.reserve(&self.grid);
+            let m = ws.analyze(&Unchecked(l), &self.grid, MarginOptions::default())?;
+            Ok(m.gain_margins_db().map(|(db, _)| db).reduce(f64::min))
+        };
+        MARGIN_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut ws) => worst(&mut ws),
+            // Re-entered on this thread (a loop whose response runs a tuning): fresh storage.
+            Err(_) => worst(&mut MarginWorkspace::new()),
+        })
     }
 
     /// The cost of C (no allocation for the flat-phase objective).
@@ -935,46 +903,90 @@ impl PlantTuning {
         }
     }
 
+    /// The metrics of the load (`load`) or setpoint step of the Padé loop, by freqspec's
+    /// [`StepWorkspace`] in per-thread scratch sized for the loop's order (no allocation once
+    /// warm; the bits of [`load_disturbance_step`](crate::freqspec::load_disturbance_step) /
+    /// [`reference_step`](crate::freqspec::reference_step) with
+    /// [`TransferFunction::from_pid`], tested); `visit(t, y)` sees every sample.
+    fn step_metrics(
+        &self,
+        c: &StandardPid,
+        load: bool,
+        visit: impl FnMut(f64, f64),
+    ) -> Result<StepMetrics, Error> {
+        let p = c.to_parallel();
+        // TransferFunction::from_pid's coefficients.
+        let (num, den) = ([p.kd(), p.kp(), p.ki()], [p.tf(), 1.0, 0.0]);
+        let g = [self.pade_plant.numerator(), self.pade_plant.denominator()];
+        let input = if load {
+            StepInput::LoadDisturbance
+        } else {
+            StepInput::Reference
+        };
+        let order = self.pade_plant.denominator().len() + 1;
+        let opts = StepOptions::new();
+        let run = |ws: &mut StepWorkspace| {
+            ws.reserve(order);
+            ws.loop_step(input, [&num, &den], g, &opts, visit)
+        };
+        Ok(STEP_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut ws) => run(&mut ws),
+            Err(_) => run(&mut StepWorkspace::new()),
+        })?)
+    }
+
     /// ITAE ∫ t |y − y(∞)| dt of the load (`load`) or setpoint step of the Padé loop over
     /// freqspec's horizon: composite Simpson on pairs of equally spaced samples of the exact
-    /// response (the trapezoid on a lone interval).
+    /// response (the trapezoid on a lone interval), summed as the samples stream past.
     fn itae(&self, c: &StandardPid, load: bool) -> Result<f64, Error> {
-        let ctf = TransferFunction::from_pid(*c)?;
-        let opts = StepOptions::new();
-        let r = if load {
-            load_disturbance_step(&ctf, &self.pade_plant, &opts)?
-        } else {
-            reference_step(&ctf, &self.pade_plant, &opts)?
-        };
-        let yf = r.metrics()?.final_value;
-        let (t, y) = (r.time(), r.output());
-        let f = |k: usize| t[k] * (y[k] - yf).abs();
-        let mut sum = 0.0;
-        let mut k = 0;
-        while k + 1 < t.len() {
-            let h = t[k + 1] - t[k];
-            let uniform = k + 2 < t.len() && ((t[k + 2] - t[k + 1]) - h).abs() <= 1e-9 * h;
-            if uniform {
-                sum += h / 3.0 * (f(k) + 4.0 * f(k + 1) + f(k + 2));
-                k += 2;
-            } else {
-                sum += 0.5 * h * (f(k) + f(k + 1));
-                k += 1;
-            }
+        // With integral action y(∞) = 1 for the setpoint step and 0 for the load step; the
+        // exact final value of the metrics decides, with a second pass where it differs.
+        let guess = if load { 0.0 } else { 1.0 };
+        let (sum, m) = self.itae_about(c, load, guess)?;
+        if (m.final_value - guess) != 0.0 {
+            return Ok(self.itae_about(c, load, m.final_value)?.0);
         }
         Ok(sum)
     }
 
+    /// ∫ t |y − `yf`| dt by the rule of [`PlantTuning::itae`], with the step's metrics.
+    fn itae_about(
+        &self,
+        c: &StandardPid,
+        load: bool,
+        yf: f64,
+    ) -> Result<(f64, StepMetrics), Error> {
+        let f = |(t, y): (f64, f64)| t * (y - yf).abs();
+        let mut window = [(0.0, 0.0); 3];
+        let (mut held, mut sum) = (0usize, 0.0);
+        let m = self.step_metrics(c, load, |t, y| {
+            window[held] = (t, y);
+            held += 1;
+            if held == 3 {
+                let [a, b, d] = window;
+                let h = b.0 - a.0;
+                if ((d.0 - b.0) - h).abs() <= 1e-9 * h {
+                    sum += h / 3.0 * (f(a) + 4.0 * f(b) + f(d));
+                    window[0] = d;
+                    held = 1;
+                } else {
+                    sum += 0.5 * h * (f(a) + f(b));
+                    window[0] = b;
+                    window[1] = d;
+                    held = 2;
+                }
+            }
+        })?;
+        if held == 2 {
+            let [a, b, _] = window;
+            sum += 0.5 * (b.0 - a.0) * (f(a) + f(b));
+        }
+        Ok((sum, m))
+    }
+
     /// IAE of the load (`load`) or setpoint step of the Padé loop.
     fn iae(&self, c: &StandardPid, load: bool) -> Result<f64, Error> {
-        let ctf = TransferFunction::from_pid(*c)?;
-        let opts = StepOptions::new();
-        let r = if load {
-            load_disturbance_step(&ctf, &self.pade_plant, &opts)?
-        } else {
-            reference_step(&ctf, &self.pade_plant, &opts)?
-        };
-        Ok(r.metrics()?.iae)
+        Ok(self.step_metrics(c, load, |_, _| {})?.iae)
     }
 }
 
