@@ -63,11 +63,57 @@ fn pidtune_example_with_and_without_delay() {
 
 #[test]
 fn sampled_at_one_kilohertz() {
+    // Eq. 32 at 1 kHz: PM 52.7099° at 76.5588 rad/s (python-control agrees,
+    // crates/freqspec/scripts), against 54.903° continuous.
     let v = freq(&["--sampled-at", "1000"]);
     let pm = v["phase_margins_deg"][0]["deg"].as_f64().unwrap();
-    assert!((pm - 52.71).abs() < 0.01, "{pm}");
+    assert!((pm - 52.7099).abs() < 1e-4, "{pm}");
     assert_eq!(v["stable"], true);
-    assert!(v["feasible"].is_null());
+    // The specs (a)–(e) of the sampled loop, through LoopSpec::evaluate_sampled: the same
+    // crossover as the margins list, bit for bit.
+    let spec_pm = v["phase_margin_deg"].as_f64().unwrap();
+    assert!((spec_pm - 52.7099).abs() < 1e-4, "{v}");
+    assert_eq!(v["phase_margin_deg"], v["phase_margins_deg"][0]["deg"]);
+    let wc = v["gain_crossover_rad_s"].as_f64().unwrap();
+    assert!((wc - 76.5588).abs() < 1e-4, "{wc}");
+    assert_eq!(
+        v["gain_crossover_rad_s"],
+        v["phase_margins_deg"][0]["rad_s"]
+    );
+    // (a) PM >= 45°, (b), (d), (e) and stability still hold at 1 kHz.
+    assert_eq!(v["feasible"], true, "{v}");
+    for key in ["t_at_wt_db", "s_at_ws_db", "t_max_db", "s_max_db", "cost"] {
+        assert!(v[key].as_f64().is_some_and(f64::is_finite), "{key}: {v}");
+    }
+    assert_eq!(v["plant"]["sampled_at_hz"], 1000.0);
+    // The continuous loop's values differ: the report is the sampled loop's.
+    let c = freq(&[]);
+    assert!((c["phase_margin_deg"].as_f64().unwrap() - spec_pm).abs() > 2.0);
+    // The table names the sampled loop and shows its spec lines.
+    let mut args = vec!["freq"];
+    args.extend_from_slice(&EQ32);
+    args.extend_from_slice(&["--sampled-at", "1000"]);
+    let out = common::run(&args);
+    assert!(out.status.success());
+    let out = String::from_utf8(out.stdout).unwrap();
+    assert!(out.contains("sampled at 1000 Hz"), "{out}");
+    assert!(
+        out.contains("(a) phase margin (deg)") && out.contains("52.710"),
+        "{out}"
+    );
+}
+
+#[test]
+fn sampled_rate_too_low_for_the_specs_is_bad_input() {
+    // The paper's ωt = 350 rad/s is above the Nyquist frequency π·100 of 100 Hz.
+    let mut args = vec!["freq", "--json"];
+    args.extend_from_slice(&EQ32);
+    args.extend_from_slice(&["--sampled-at", "100"]);
+    let line = assert_bad_input(&args);
+    assert!(
+        line.contains("--sampled-at") && line.contains("omega_t"),
+        "{line}"
+    );
 }
 
 #[test]

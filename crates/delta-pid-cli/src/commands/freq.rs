@@ -1,7 +1,8 @@
 //! `freq`: specs (a)–(e) of a given controller on the CTC-linearised joint 1/s² (default) or on
 //! any plant `--plant NUM/DEN [--delay L]`, with every margin (`allmargin`-like), the peak
 //! sensitivities Ms, Mt, the delay margin and closed-loop stability; `--sampled-at HZ` analyses
-//! the loop as implemented (Tustin controller, zero-order-hold plant).
+//! the loop as implemented (Tustin controller, zero-order-hold plant): its specs (a)–(e) through
+//! `LoopSpec::evaluate_sampled` and its margins and peaks, on the grid cut at π·fs.
 
 use clap::Args;
 use delta_pid::controllers::StandardPid;
@@ -46,8 +47,8 @@ pub(crate) struct FreqArgs {
     /// Dead time of the plant in seconds (>= 0), exact e^(-sL) (whole samples with --sampled-at).
     #[arg(long, value_name = "L", allow_hyphen_values = true)]
     pub(crate) delay: Option<f64>,
-    /// Analyse the sampled loop at this rate (Hz): Tustin controller, zero-order-hold plant
-    /// (margins only; the specs (a)-(e) are not evaluated for a sampled loop).
+    /// Analyse the sampled loop at this rate (Hz): Tustin controller, zero-order-hold plant; the
+    /// specs (a)-(e), margins and peaks of the sampled loop up to the Nyquist frequency.
     #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     pub(crate) sampled_at: Option<f64>,
     /// The specs (a)-(e) to check against (`[spec]`).
@@ -61,10 +62,12 @@ pub(crate) struct FreqArgs {
     pub(crate) beyond: BeyondPidArgs,
 }
 
-/// What `freq` measured: the spec report (absent for a sampled loop or a plant without a gain
-/// crossover on the grid) and all margins.
+/// What `freq` measured: the spec report (absent for a loop without a gain crossover on the
+/// grid) and all margins.
 struct Analysis {
     report: Option<SpecReport>,
+    /// Why there is no report.
+    unevaluated: Option<&'static str>,
     margins: LoopMargins,
 }
 
@@ -127,8 +130,31 @@ fn analyse_any(
         let grid = nyquist_grid(fs, grid.omega_min(), grid.points_per_decade())
             .map_err(|e| flag_error("--sampled-at", e))?;
         let l = Series::new(c, g);
+        let (report, unevaluated) = match spec.evaluate_sampled(&l, fs) {
+            Ok(r) => (Some(r), None),
+            Err(FreqSpecError::NoGainCrossover { .. }) => {
+                (None, Some("no gain crossover below the Nyquist frequency"))
+            }
+            // The rate is too low for the spec's frequencies (ωt or ωs at or above π·fs).
+            Err(
+                e @ FreqSpecError::InvalidParameter {
+                    name: "omega_t" | "omega_s",
+                    ..
+                },
+            ) => return Err(flag_error("--sampled-at", e)),
+            // The flat-phase band around the crossover reaches beyond the Nyquist frequency.
+            Err(FreqSpecError::InvalidParameter {
+                name: "gain_crossover",
+                ..
+            }) => (
+                None,
+                Some("the flat-phase band around the gain crossover reaches the Nyquist frequency"),
+            ),
+            Err(e) => return Err(CliError::invalid(e)),
+        };
         return Ok(Analysis {
-            report: None,
+            report,
+            unevaluated,
             margins: margins_of(&l, &grid)?,
         });
     }
@@ -144,6 +170,7 @@ fn analyse_any(
             let l = Series::new(*gains, DoubleIntegrator);
             Ok(Analysis {
                 report: Some(report),
+                unevaluated: None,
                 margins: margins_of(&l, &grid)?,
             })
         }
@@ -158,12 +185,14 @@ fn analyse_any(
                 let l = Series::new(*gains, g.with_delay(delay).map_err(CliError::invalid)?);
                 Ok(Analysis {
                     report: spec_report(spec, &l)?,
+                    unevaluated: Some("no gain crossover on the grid"),
                     margins: margins_of(&l, &grid)?,
                 })
             } else {
                 let l = Series::new(*gains, g);
                 Ok(Analysis {
                     report: spec_report(spec, &l)?,
+                    unevaluated: Some("no gain crossover on the grid"),
                     margins: margins_of(&l, &grid)?,
                 })
             }
@@ -330,11 +359,7 @@ pub(crate) fn run(args: &FreqArgs) -> Output {
             args.delay.map_or(String::new(), |d| format!(" e^(-{d} s)")),
             args.sampled_at
                 .map_or(String::new(), |f| format!(", sampled at {f} Hz")),
-            if args.sampled_at.is_some() {
-                "sampled loop"
-            } else {
-                "no gain crossover on the grid"
-            }
+            a.unevaluated.unwrap_or("no gain crossover on the grid")
         ),
     };
     out.push_str(&margins_table(&a.margins));
