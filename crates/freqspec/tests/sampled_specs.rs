@@ -3,9 +3,9 @@
 //! to the continuous loop as fs → ∞; bad input; `Unknown` stability never satisfied.
 
 use freqspec::{
-    ClosedLoopStability, ConstraintKind, DoubleIntegrator, FreqSpecError, FrequencyGrid, LoopSpec,
-    MarginOptions, ParallelPid, ROBUST_PID_EQ32, Series, Stability, TransferFunction, Tustin,
-    Unchecked, ZohPlant, all_margins, nyquist_grid,
+    ClosedLoopStability, ConstraintKind, DoubleIntegrator, FreqSpecError, FrequencyGrid,
+    FrequencyResponse, LoopMargins, LoopSpec, MarginOptions, ParallelPid, ROBUST_PID_EQ32, Series,
+    Stability, TransferFunction, Tustin, Unchecked, ZohPlant, all_margins, nyquist_grid,
 };
 use num_complex::Complex64;
 
@@ -15,6 +15,16 @@ fn sampled_eq32(fs: f64) -> Series<Tustin<freqspec::StandardPid>, ZohPlant> {
         Tustin::new(ROBUST_PID_EQ32, fs).unwrap(),
         ZohPlant::new(&plant, fs, 0.0).unwrap(),
     )
+}
+
+/// Every margin of a sampled loop on its Nyquist grid [1e-4, π fs], 40 points per decade.
+fn sampled_margins<L: FrequencyResponse + ClosedLoopStability>(l: &L, fs: f64) -> LoopMargins {
+    all_margins(
+        l,
+        &nyquist_grid(fs, 1e-4, 40).unwrap(),
+        MarginOptions::default(),
+    )
+    .unwrap()
 }
 
 /// L(e^{jωT}) of Eq. 32 at rate fs by hand: C(s) at s = (2/T)(z − 1)/(z + 1) times the ZOH
@@ -47,12 +57,7 @@ fn eq32_phase_margin_at_1_khz_against_the_closed_form() {
     // 52.71°, against 54.90° continuous: 2.19° lost, ≈ ωc·T/2 = 2.19° (the hold's half sample).
     assert!((pm_exact - 52.71).abs() < 0.005, "{pm_exact}");
     let l = sampled_eq32(fs);
-    let m = all_margins(
-        &l,
-        &nyquist_grid(fs, 1e-4, 40).unwrap(),
-        MarginOptions::default(),
-    )
-    .unwrap();
+    let m = sampled_margins(&l, fs);
     assert_eq!(m.phase_margins.len(), 1);
     assert!((m.phase_margins[0].phase_margin_deg() - pm_exact).abs() < 1e-8);
     assert!((m.phase_margins[0].omega - wc).abs() < 1e-9 * wc);
@@ -91,12 +96,7 @@ fn sampled_margins_converge_to_the_continuous_ones() {
     for fs in [1e3, 1e4, 1e5, 1e6] {
         let l = sampled_eq32(fs);
         let r = spec.evaluate_sampled(&l, fs).unwrap();
-        let m = all_margins(
-            &l,
-            &nyquist_grid(fs, 1e-4, 40).unwrap(),
-            MarginOptions::default(),
-        )
-        .unwrap();
+        let m = sampled_margins(&l, fs);
         let dpm = pm_c - r.phase_margin_deg;
         let dms = (m.ms.magnitude - continuous.ms.magnitude).abs();
         // The loss is the hold's half sample at the crossover, ωc T/2, to 2 %.

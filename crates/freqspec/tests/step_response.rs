@@ -106,6 +106,38 @@ fn underdamped_second_order_matches_the_closed_form() {
     }
 }
 
+/// The plant of the RK4 comparisons, 1/(s + 1)³ (MATLAB's `pidtune` example).
+fn third_order() -> TransferFunction {
+    TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap()
+}
+
+/// Classical RK4 of x' = f(x) from x = 0 over `times` (`substeps` steps per interval), returning
+/// the state `out` at every time.
+fn rk4<const N: usize>(
+    f: impl Fn(&[f64; N]) -> [f64; N],
+    out: usize,
+    times: &[f64],
+    substeps: usize,
+) -> Vec<f64> {
+    let mut x = [0.0; N];
+    let mut y = vec![x[out]];
+    let add = |a: &[f64; N], b: &[f64; N], s: f64| core::array::from_fn(|i| a[i] + s * b[i]);
+    for w in times.windows(2) {
+        let h = (w[1] - w[0]) / substeps as f64;
+        for _ in 0..substeps {
+            let k1 = f(&x);
+            let k2 = f(&add(&x, &k1, h / 2.0));
+            let k3 = f(&add(&x, &k2, h / 2.0));
+            let k4 = f(&add(&x, &k3, h));
+            x = core::array::from_fn(|i| {
+                x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+        }
+        y.push(x[out]);
+    }
+    y
+}
+
 /// The loop of a parallel PID (Kp + Ki/s + Kd s)/(Tf s + 1) and the plant 1/(s + 1)³ as
 /// differential equations: states x₁…x₃ (plant chain), q (filtered error, Tf q' = e − q) and its
 /// integral; u = Kp q + Ki ∫q + Kd q'. Reference r, load disturbance d at the plant input.
@@ -117,29 +149,12 @@ fn rk4_loop(pid: &ParallelPid, r: f64, d: f64, times: &[f64], substeps: usize) -
         let u = kp * x[3] + ki * x[4] + kd * dq + d;
         [-x[0] + u, -x[1] + x[0], -x[2] + x[1], dq, x[3]]
     };
-    let mut x = [0.0; 5];
-    let mut out = vec![x[2]];
-    for w in times.windows(2) {
-        let h = (w[1] - w[0]) / substeps as f64;
-        for _ in 0..substeps {
-            let add =
-                |a: &[f64; 5], b: &[f64; 5], s: f64| core::array::from_fn(|i| a[i] + s * b[i]);
-            let k1 = f(&x);
-            let k2 = f(&add(&x, &k1, h / 2.0));
-            let k3 = f(&add(&x, &k2, h / 2.0));
-            let k4 = f(&add(&x, &k3, h));
-            x = core::array::from_fn(|i| {
-                x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
-        }
-        out.push(x[2]);
-    }
-    out
+    rk4(f, 2, times, substeps)
 }
 
 #[test]
 fn pid_loop_matches_an_independent_rk4_simulation() {
-    let plant = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let plant = third_order();
     for pid in [
         ParallelPid::new(2.0, 1.0, 1.0, 0.05).unwrap(),
         ParallelPid::new(1.14, 0.454, 0.0, 0.0).unwrap(), // MATLAB's pidtune PI for this plant
@@ -206,30 +221,13 @@ fn rk4_pi(pid: &ParallelPid, r: f64, d: f64, times: &[f64], substeps: usize) -> 
         let u = kp * e + ki * x[3] + d;
         [-x[0] + u, -x[1] + x[0], -x[2] + x[1], e]
     };
-    let mut x = [0.0; 4];
-    let mut out = vec![x[2]];
-    for w in times.windows(2) {
-        let h = (w[1] - w[0]) / substeps as f64;
-        for _ in 0..substeps {
-            let add =
-                |a: &[f64; 4], b: &[f64; 4], s: f64| core::array::from_fn(|i| a[i] + s * b[i]);
-            let k1 = f(&x);
-            let k2 = f(&add(&x, &k1, h / 2.0));
-            let k3 = f(&add(&x, &k2, h / 2.0));
-            let k4 = f(&add(&x, &k3, h));
-            x = core::array::from_fn(|i| {
-                x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
-        }
-        out.push(x[2]);
-    }
-    out
+    rk4(f, 2, times, substeps)
 }
 
 #[test]
 fn unstable_loops_are_errors_not_panics() {
     // 1/(s + 1)³ has a gain margin of 8: Kp = 10 is unstable.
-    let plant = TransferFunction::new(&[1.0], &[1.0, 3.0, 3.0, 1.0]).unwrap();
+    let plant = third_order();
     let c = TransferFunction::new(&[10.0], &[1.0]).unwrap();
     let err = reference_step(&c, &plant, &StepOptions::new()).unwrap_err();
     assert!(
