@@ -185,6 +185,11 @@ const THETA: [(usize, f64); 4] = [
     (9, 2.097_847_961_257_068e0),
 ];
 const THETA_13: f64 = 5.371_920_351_148_152;
+/// Most squarings [`Expm::exp`] performs: beyond them (‖M‖₁ > θ₁₃·2¹⁰⁰ ≈ 6.8e30, a step of that
+/// many time constants) rounding swamps the result, and the exponential is refused (NaN, which
+/// the step response reports as its horizon error). `nalgebra`'s algorithm, used before, failed
+/// near the same size (its norm estimates overflow).
+const MAX_SQUARINGS: i32 = 100;
 const PADE_3: [f64; 4] = [120.0, 60.0, 12.0, 1.0];
 const PADE_5: [f64; 6] = [30240.0, 15120.0, 3360.0, 420.0, 30.0, 1.0];
 const PADE_7: [f64; 8] = [
@@ -313,6 +318,10 @@ impl Expm {
             // Scale A by 2^-s so that ‖A‖₁ ≤ θ₁₃, then square s times.
             let s = (norm / THETA_13).log2().ceil();
             squarings = if s > 0.0 { s as i32 } else { 0 };
+            if squarings > MAX_SQUARINGS {
+                out[..m * m].fill(f64::NAN);
+                return;
+            }
             let scale = 2f64.powi(-squarings);
             self.a.iter_mut().for_each(|v| *v *= scale);
             let b = &PADE_13;
@@ -1676,6 +1685,34 @@ mod tests {
             g.step_response(&StepOptions::new().horizon(1e4).unwrap()),
             Err(FreqSpecError::UnstableLoop { .. })
         ));
+    }
+
+    #[test]
+    fn a_step_of_absurdly_many_time_constants_is_the_horizon_error() {
+        // Regression (CLI `step --horizon 1e300`): the exponential of a step of ~1e297 time
+        // constants is refused instead of returning rounding noise as finite samples.
+        let g = TransferFunction::new(&[1.0], &[1.0, 2.0]).unwrap();
+        let opts = StepOptions::new().horizon(1e300).unwrap();
+        let horizon_error = |e: FreqSpecError| {
+            matches!(
+                e,
+                FreqSpecError::InvalidParameter {
+                    name: "horizon",
+                    ..
+                }
+            )
+        };
+        assert!(horizon_error(g.step_response(&opts).unwrap_err()));
+        let mut ws = StepWorkspace::new();
+        assert!(horizon_error(ws.metrics(&g, &opts).unwrap_err()));
+        // A long but sane horizon still works: y = (1 − e^{−2t})/2 settles at 1/2.
+        let opts = StepOptions::new().horizon(1e4).unwrap();
+        let m = g.step_response(&opts).unwrap().metrics().unwrap();
+        assert!(
+            (m.final_value - 0.5).abs() < 1e-15 && (m.iae - 0.25).abs() < 1e-9,
+            "{m:?}"
+        );
+        assert_eq!(ws.metrics(&g, &opts).unwrap(), m);
     }
 
     #[test]
