@@ -21,7 +21,7 @@ pub mod step;
 mod tf;
 
 pub use adrc::AdrcReferencePath;
-pub use analysis::{Crossing, Crossings, FrequencyGrid, Margins, Peak};
+pub use analysis::{Crossing, Crossings, FrequencyGrid, INLINE_CROSSINGS, Margins, Peak};
 pub use bode::{LogSpace, LoopPoint, LoopResponse, loop_response};
 /// The controller parameterisations (one crate owns them; re-exported here).
 pub use controllers;
@@ -51,6 +51,7 @@ pub use spec::{
     Constraint, ConstraintKind, Constraints, LoopSpec, LoopSpecBuilder, MAX_CONSTRAINTS, SpecReport,
 };
 pub use step::{
-    MAX_STEP_SAMPLES, StepMetrics, StepOptions, StepResponse, load_disturbance_step, reference_step,
+    MAX_STEP_SAMPLES, StepInput, StepMetrics, StepOptions, StepResponse, StepWorkspace,
+    load_disturbance_step, reference_step,
 };
 pub use tf::TransferFunction;
