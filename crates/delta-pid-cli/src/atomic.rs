@@ -10,8 +10,12 @@
 //! * A file ([`StagedFile`], `simulate --csv FILE`): written to `.FILE.partial-PID-N` beside it and
 //!   renamed onto it when complete.
 //!
-//! A target folder is only ever replaced when it is empty or holds a previous report (a
-//! `report.md` and a `results.json`, and nothing but `.csv`, `.svg`, `.json` and `.md` files); any
+//! `montecarlo --out DIR` and `pareto --out DIR` stage their folders the same way.
+//!
+//! A target folder is only ever replaced when it is empty or holds a previous output of the same
+//! command (its signature files: `report.md` and `results.json` for `reproduce`, `montecarlo.csv`
+//! for `montecarlo`, `pareto.csv` for `pareto`; and nothing but `.csv`, `.svg`, `.json` and `.md`
+//! files); any
 //! other folder is refused before any work (bad input, exit 2), so that `--out ~/Documents` can
 //! never remove someone's files. The lock file stays (removing it would race with a waiting run).
 //!
@@ -51,8 +55,9 @@ fn usage(flag: &str, target: &Path, why: &str) -> CliError {
     CliError::Usage(format!("{flag} {}: {why}", target.display()))
 }
 
-/// Whether `dir` may be replaced by a new report: empty, or a previous report only.
-fn replaceable(flag: &str, dir: &Path) -> Result<(), CliError> {
+/// Whether `dir` may be replaced by a new output: empty, or a previous output only (every file
+/// of `signature` present).
+fn replaceable(flag: &str, dir: &Path, signature: &[&str]) -> Result<(), CliError> {
     let mut names = Vec::new();
     for entry in fs::read_dir(dir).map_err(CliError::io(dir))? {
         let entry = entry.map_err(CliError::io(dir))?;
@@ -74,14 +79,17 @@ fn replaceable(flag: &str, dir: &Path) -> Result<(), CliError> {
         names.push(name);
     }
     let has = |n: &str| names.iter().any(|m| m == n);
-    if names.is_empty() || (has("report.md") && has("results.json")) {
+    if names.is_empty() || signature.iter().all(|n| has(n)) {
         Ok(())
     } else {
         Err(usage(
             flag,
             dir,
-            "holds files but no previous report (report.md and results.json); give a new or \
-             empty folder (it is replaced as a whole)",
+            &format!(
+                "holds files but no previous output of this command ({}); give a new or empty \
+                 folder (it is replaced as a whole)",
+                signature.join(" and ")
+            ),
         ))
     }
 }
@@ -90,6 +98,7 @@ fn replaceable(flag: &str, dir: &Path) -> Result<(), CliError> {
 #[derive(Debug)]
 pub(crate) struct StagedDir {
     flag: &'static str,
+    signature: &'static [&'static str],
     target: PathBuf,
     staging: PathBuf,
     done: bool,
@@ -99,7 +108,12 @@ impl StagedDir {
     /// Checks `target` (named by the user's `flag`) and creates the staging folder beside it,
     /// before any work: a target that is a file or a folder of other files is bad input; a
     /// parent folder that cannot be created or written is an I/O error.
-    pub(crate) fn begin(flag: &'static str, target: &Path) -> Result<Self, CliError> {
+    /// `signature`: the files that mark a previous output of the command (see the module docs).
+    pub(crate) fn begin(
+        flag: &'static str,
+        target: &Path,
+        signature: &'static [&'static str],
+    ) -> Result<Self, CliError> {
         if target.file_name().is_none() {
             return Err(usage(
                 flag,
@@ -108,7 +122,7 @@ impl StagedDir {
             ));
         }
         match fs::metadata(target) {
-            Ok(m) if m.is_dir() => replaceable(flag, target)?,
+            Ok(m) if m.is_dir() => replaceable(flag, target, signature)?,
             Ok(_) => return Err(usage(flag, target, "is not a folder")),
             Err(e) if e.kind() == io::ErrorKind::NotFound => {}
             Err(e) => return Err(CliError::io(target)(e)),
@@ -119,6 +133,7 @@ impl StagedDir {
         fs::create_dir(&staging).map_err(CliError::io(&staging))?;
         Ok(Self {
             flag,
+            signature,
             target: target.to_path_buf(),
             staging,
             done: false,
@@ -164,7 +179,7 @@ impl StagedDir {
         match fs::metadata(&self.target) {
             Ok(m) if m.is_dir() => {
                 // Another run may have put a report there meanwhile: still only a report.
-                replaceable(self.flag, &self.target)?;
+                replaceable(self.flag, &self.target, self.signature)?;
                 let aside = sibling(&self.target, "old");
                 fs::rename(&self.target, &aside).map_err(CliError::io(&self.target))?;
                 old = Some(aside);

@@ -40,8 +40,9 @@ fn json_summary_is_the_librarys_and_serial_is_parallel() {
 
 #[test]
 fn out_writes_every_run_and_the_box_plots() {
-    let dir = temp_dir("out");
-    let file = dir.join("u.toml");
+    let base = temp_dir("out");
+    let file = base.join("u.toml");
+    let dir = base.join("study");
     std::fs::write(
         &file,
         "# fixed load, no backlash\nload_mass_kg = [0.3, 0.3]\nbacklash = false\n",
@@ -80,7 +81,7 @@ fn out_writes_every_run_and_the_box_plots() {
         let s = std::fs::read_to_string(dir.join(svg)).unwrap();
         assert!(s.contains("<svg") && s.contains("robust-pid"), "{svg}");
     }
-    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(&base).unwrap();
 }
 
 #[test]
@@ -127,4 +128,71 @@ fn bad_uncertainty_files_exit_2_naming_field_and_line() {
     assert_bad_input(&["montecarlo", "--runs", "0"]);
     assert_bad_input(&["montecarlo", "--controller", "pid"]);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Files beside `dir` that a staged write would leave behind (`.NAME.partial-…`, `.NAME.old-…`).
+fn leftovers(dir: &std::path::Path) -> Vec<String> {
+    let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+    std::fs::read_dir(dir.parent().unwrap())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| {
+            n.starts_with(&format!(".{name}.partial")) || n.starts_with(&format!(".{name}.old"))
+        })
+        .collect()
+}
+
+#[test]
+fn out_folder_is_written_whole_replaced_whole_or_refused() {
+    let base = temp_dir("atomic");
+    let dir = base.join("study");
+    let args = |d: &std::path::Path| {
+        run(&[
+            "montecarlo",
+            "--controller",
+            "robust-pid",
+            "--runs",
+            "1",
+            "--out",
+            d.to_str().unwrap(),
+        ])
+    };
+    // A new folder: created whole, nothing left beside it.
+    let out = args(&dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("montecarlo.csv").is_file());
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    // A previous study is replaced as a whole (a file of the old one that the new one does not
+    // write is gone).
+    std::fs::write(dir.join("stale.csv"), "old\n").unwrap();
+    let out = args(&dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("montecarlo_rms.svg").is_file());
+    assert!(
+        !dir.join("stale.csv").exists(),
+        "the previous study was merged into, not replaced"
+    );
+    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    // A folder of other files, or files without a previous study: refused before any work,
+    // untouched.
+    for (name, file) in [("notes", "notes.txt"), ("other", "other.csv")] {
+        let d = base.join(name);
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join(file), "mine\n").unwrap();
+        let message = common::assert_bad_output(&args(&d), name);
+        assert!(message.contains("--out"), "{message}");
+        assert_eq!(std::fs::read_to_string(d.join(file)).unwrap(), "mine\n");
+        assert!(!d.join("montecarlo.csv").exists());
+        assert!(leftovers(&d).is_empty(), "{:?}", leftovers(&d));
+    }
+    std::fs::remove_dir_all(&base).unwrap();
 }

@@ -168,6 +168,24 @@ fn pareto_writes_its_front_and_it_dominates_eq32() {
 }
 
 #[test]
+fn pareto_refuses_a_folder_of_other_files_before_any_work() {
+    let dir = temp("pareto-foreign");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("notes.txt"), "mine\n").unwrap();
+    let message = assert_bad_input(&["pareto", "--out", dir.to_str().unwrap()]);
+    assert!(
+        message.contains("--out") && message.contains("notes.txt"),
+        "{message}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("notes.txt")).unwrap(),
+        "mine\n"
+    );
+    assert!(!dir.join("pareto.csv").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn bad_tracking_input_exits_2_with_one_line() {
     let tracking = ["tune", "--objective", "tracking"];
     for (extra, needle) in [

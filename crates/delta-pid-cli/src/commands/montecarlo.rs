@@ -756,15 +756,22 @@ pub(crate) fn run(args: &MonteCarloArgs) -> Output {
             }),
         ])
         .check()?;
-    if let Some(dir) = &args.out {
-        std::fs::create_dir_all(dir).map_err(CliError::io(dir))?;
-    }
+    // Refuse a bad or unwritable output before any work; written whole or not at all.
+    let staged = match &args.out {
+        Some(dir) => Some(crate::atomic::StagedDir::begin(
+            "--out",
+            dir,
+            &["montecarlo.csv"],
+        )?),
+        None => None,
+    };
     let started = std::time::Instant::now();
     let study = mc.run(&controllers).map_err(CliError::failed)?;
     let wall = started.elapsed().as_secs_f64();
     let mut written = Vec::new();
-    if let Some(dir) = &args.out {
-        written = write_outputs(&study, dir)?;
+    if let Some(staged) = staged {
+        written = write_outputs(&study, staged.path()).map_err(|e| staged.in_target(e))?;
+        staged.commit()?;
     }
     let described: Vec<(String, String)> = controllers
         .iter()

@@ -101,7 +101,8 @@ pub(crate) fn run(args: &ParetoArgs) -> Output {
     let objective = tracking_objective(&file, &scenarios, aggregate)?;
     let algorithm = file.optimizer.chosen()?;
     let tuning_generations = file.tuning()?.generation_budget();
-    std::fs::create_dir_all(&args.out).map_err(CliError::io(&args.out))?;
+    // Refuse a bad or unwritable output before any work; written whole or not at all.
+    let staged = crate::atomic::StagedDir::begin("--out", &args.out, &["pareto.csv"])?;
 
     let front = pareto_front(
         &objective,
@@ -148,10 +149,13 @@ pub(crate) fn run(args: &ParetoArgs) -> Output {
             rms_position_mm: rms_by_scenario(&report),
         });
     }
-    let csv = args.out.join("pareto.csv");
-    std::fs::write(&csv, pareto_csv(&front)).map_err(CliError::io(&csv))?;
-    let svg = args.out.join("pareto.svg");
-    pareto_figure(&front, &marks).write_svg(&svg)?;
+    let written = (|| {
+        let csv = staged.path().join("pareto.csv");
+        std::fs::write(&csv, pareto_csv(&front)).map_err(CliError::io(&csv))?;
+        pareto_figure(&front, &marks).write_svg(&staged.path().join("pareto.svg"))
+    })();
+    written.map_err(|e| staged.in_target(e))?;
+    staged.commit()?;
 
     let eq32 = &marks[0];
     let dominating = front.dominating(eq32.cost, eq32.rms_mm).count();
@@ -199,7 +203,11 @@ pub(crate) fn run(args: &ParetoArgs) -> Output {
             if m.feasible { "hold" } else { "VIOLATED" }
         ));
     }
-    out.push_str(&format!("wrote {} and {}\n", csv.display(), svg.display()));
+    out.push_str(&format!(
+        "wrote {} and {}\n",
+        args.out.join("pareto.csv").display(),
+        args.out.join("pareto.svg").display()
+    ));
     Ok(out)
 }
 

@@ -68,7 +68,8 @@ pub(crate) fn run(args: &ReproduceArgs) -> Output {
     let mc_runs = args.mc_runs.unwrap_or(config.robustness.monte_carlo_runs);
     let plan = config.plan(args.seeds)?;
     // Refuse a bad or unwritable output before any work; written whole or not at all.
-    let staged = crate::atomic::StagedDir::begin("--out", &args.out)?;
+    let staged =
+        crate::atomic::StagedDir::begin("--out", &args.out, &["report.md", "results.json"])?;
     let bar = if args.quiet {
         ProgressBar::hidden()
     } else {
