@@ -14,6 +14,20 @@ come from the same example (`--json`), so one invocation measures both sides.
     python3 scripts/compare_swarm_opt.py --dims 10 --seeds 10
     python3 scripts/compare_swarm_opt.py --dims 10,30 --seeds 15 --swarm-json runs.json
 
+Speed (the libraries' algorithms and options untouched): f is vectorised in numpy (one point or
+a batch of rows, every reduction over the last axis); pycma gets its whole population in one
+call (`parallel_objective`: the same samples, the same algorithm, since f never returns NaN and
+pycma's per-point rejection sampling never triggers); scipy keeps immediate updating (one point
+per call: `vectorized=True` would switch it to deferred updating); pygmo calls f per point from
+C++. BLAS runs one thread (OPENBLAS/OMP/MKL_NUM_THREADS=1 unless set): on a loaded 2-core machine
+OpenBLAS's threads made pycma's 30 x 30 eigendecompositions ~20x slower (cProfile of a 30 000-
+evaluation run at D = 30: 4.3 s of 16 s CPU in `eigh`, 0.2 s with one thread; f itself 0.35 s).
+Results are saved after every seed (`--out`), so a stopped run resumes; several processes, each
+with its own `--algorithms`/`--functions` and `--out`, make one table with `--table-only --merge`:
+
+    python3 scripts/compare_swarm_opt.py --dims 30 --seeds 5 --suite suite30.json \
+        --swarm-json cec30.json --table-only --out pycma30.json --merge scipy30.json,pygmo30.json
+
 Not part of `cargo test`. Settings of the external algorithms (each at the budget 10 000 * D,
 run to the budget, no target stop):
   scipy-de     differential_evolution, defaults (best1bin, popsize 15, immediate updating,
@@ -35,6 +49,12 @@ import os
 import subprocess
 import sys
 import time
+
+# One BLAS thread: pycma's eigendecomposition of a 30 x 30 matrix ran ~20x slower with OpenBLAS's
+# default threads spinning on a loaded 2-core machine (cProfile: 3.5 ms against 0.2 ms per eigh).
+# Set before numpy is first imported; it changes the speed, not the algorithms.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SUCCESS = 1e-8
@@ -58,47 +78,48 @@ def ensure_venv(venv):
     os.execve(py, [py] + sys.argv, env)
 
 
-BASES = {}
-
-
 def base(name):
+    """The base function, vectorised: `z` is one point (shape (D,)) or a batch (shape (m, D));
+    every reduction runs over the last axis, so a batch costs one numpy call per term."""
     import numpy as np
 
     def sphere(z):
-        return float(np.dot(z, z))
+        return np.sum(z * z, axis=-1)
 
     def ellipsoid(z):
-        n = z.size
-        e = 6.0 * np.arange(n) / (n - 1)
-        return float(np.sum(10.0 ** e * z * z))
+        n = z.shape[-1]
+        w = 10.0 ** (6.0 * np.arange(n) / (n - 1))
+        return (z * z) @ w
 
     def rosenbrock(z):
-        return float(np.sum(100.0 * (z[1:] - z[:-1] ** 2) ** 2 + (1.0 - z[:-1]) ** 2))
+        a, b = z[..., :-1], z[..., 1:]
+        return np.sum(100.0 * (b - a * a) ** 2 + (1.0 - a) ** 2, axis=-1)
 
     def rastrigin(z):
-        return float(10.0 * z.size + np.sum(z * z - 10.0 * np.cos(2.0 * math.pi * z)))
+        return 10.0 * z.shape[-1] + np.sum(z * z - 10.0 * np.cos(2.0 * math.pi * z), axis=-1)
 
     def schwefel(z):
-        return float(418.9828872724338 * z.size - np.sum(z * np.sin(np.sqrt(np.abs(z)))))
+        return 418.9828872724338 * z.shape[-1] - np.sum(z * np.sin(np.sqrt(np.abs(z))), axis=-1)
 
     def ackley(z):
-        n = z.size
-        return float(-20.0 * math.exp(-0.2 * math.sqrt(np.dot(z, z) / n))
-                     - math.exp(np.sum(np.cos(2.0 * math.pi * z)) / n) + 20.0 + math.e)
+        n = z.shape[-1]
+        return (-20.0 * np.exp(-0.2 * np.sqrt(np.sum(z * z, axis=-1) / n))
+                - np.exp(np.sum(np.cos(2.0 * math.pi * z), axis=-1) / n) + 20.0 + math.e)
 
     def griewank(z):
-        i = np.arange(1, z.size + 1)
-        return float(1.0 + np.dot(z, z) / 4000.0 - np.prod(np.cos(z / np.sqrt(i))))
+        i = np.arange(1, z.shape[-1] + 1)
+        return 1.0 + np.sum(z * z, axis=-1) / 4000.0 - np.prod(np.cos(z / np.sqrt(i)), axis=-1)
 
     def levy(z):
         w = 1.0 + (z - 1.0) / 4.0
-        mid = np.sum((w[:-1] - 1.0) ** 2 * (1.0 + 10.0 * np.sin(math.pi * w[:-1] + 1.0) ** 2))
-        return float(math.sin(math.pi * w[0]) ** 2 + mid
-                     + (w[-1] - 1.0) ** 2 * (1.0 + math.sin(2.0 * math.pi * w[-1]) ** 2))
+        a, last = w[..., :-1], w[..., -1]
+        mid = np.sum((a - 1.0) ** 2 * (1.0 + 10.0 * np.sin(math.pi * a + 1.0) ** 2), axis=-1)
+        return (np.sin(math.pi * w[..., 0]) ** 2 + mid
+                + (last - 1.0) ** 2 * (1.0 + np.sin(2.0 * math.pi * last) ** 2))
 
     def zakharov(z):
-        s2 = float(np.sum(0.5 * np.arange(1, z.size + 1) * z))
-        return float(np.dot(z, z)) + s2 ** 2 + s2 ** 4
+        s2 = np.sum(0.5 * np.arange(1, z.shape[-1] + 1) * z, axis=-1)
+        return np.sum(z * z, axis=-1) + s2 ** 2 + s2 ** 4
 
     return locals()[name]
 
@@ -111,7 +132,8 @@ class Instance:
         self.lower = d["lower"]
         self.upper = d["upper"]
         self.shift = np.array(d["shift"])
-        self.rot = np.array(d["rotation"]).reshape(self.dim, self.dim)
+        # z = R (x - o) + c, computed as (x - o) R^T + c so that rows of a batch transform at once.
+        self.rot_t = np.ascontiguousarray(np.array(d["rotation"]).reshape(self.dim, self.dim).T)
         self.offset = d["offset"]
         self.fstar = d["optimum_value"]
         self.optimum = np.array(d["optimum"])
@@ -119,11 +141,21 @@ class Instance:
         got = self(d["check_x"])
         if abs(got - d["check_f"]) > 1e-9 * max(1.0, abs(d["check_f"])):
             sys.exit(f"{self.name}-{self.dim}: python gives {got}, the crate {d['check_f']}")
+        batch = self.batch([d["check_x"], d["check_x"]])
+        if any(abs(b - got) > 1e-12 * max(1.0, abs(got)) for b in batch):
+            sys.exit(f"{self.name}-{self.dim}: the batch gives {batch}, one point {got}")
 
     def __call__(self, x):
+        """f at one point (scipy and pygmo ask for one point per call)."""
         import numpy as np
-        z = self.rot @ (np.asarray(x, dtype=float) - self.shift) + self.offset
-        return self.base(z)
+        z = (np.asarray(x, dtype=float) - self.shift) @ self.rot_t + self.offset
+        return float(self.base(z))
+
+    def batch(self, xs):
+        """f at every row of `xs` in one numpy call per term (pycma's whole population)."""
+        import numpy as np
+        z = (np.asarray(xs, dtype=float) - self.shift) @ self.rot_t + self.offset
+        return self.base(z).tolist()
 
     def error(self, f):
         return max(f - self.fstar, 0.0)
@@ -143,6 +175,12 @@ class Counted:
         if v < self.best:
             self.best = v
         return v
+
+    def batch(self, xs):
+        self.n += len(xs)
+        vs = self.f.batch(xs)
+        self.best = min(self.best, min(vs))
+        return vs
 
 
 def run_scipy(inst, seed, budget):
@@ -167,8 +205,11 @@ def run_pycma(inst, seed, budget):
             "verbose": -9, "verb_log": 0, "verb_disp": 0, "tolfun": 1e-11, "tolx": 1e-11}
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        cma.fmin2(f, x0, 0.3 * (inst.upper - inst.lower), options=opts, restarts=9,
-                  incpopsize=2)
+        # parallel_objective: pycma asks for its whole population at once (the same samples,
+        # the same algorithm as one call per point: our f never returns NaN, so pycma's
+        # per-point rejection sampling never triggers either way).
+        cma.fmin2(None, x0, 0.3 * (inst.upper - inst.lower), options=opts, restarts=9,
+                  incpopsize=2, parallel_objective=f.batch)
     return inst.error(f.best), f.n
 
 
@@ -242,6 +283,8 @@ def main():
     ap.add_argument("--table-only", action="store_true",
                     help="print the table from --out (and other --merge files) without running")
     ap.add_argument("--merge", default="", help="more results files (comma-separated) to read")
+    ap.add_argument("--budget-per-dim", type=int, default=10_000,
+                    help="evaluations per variable (CEC: 10 000; smaller only to try the script)")
     ap.add_argument("--out", default="compare_results.json",
                     help="external runs, rewritten after every cell (resumable)")
     args = ap.parse_args()
@@ -282,22 +325,25 @@ def main():
     for extra in filter(None, args.merge.split(",")):
         results.update(json.load(open(extra)))
     for inst in instances if not args.table_only else []:
-        budget = 10_000 * inst.dim
+        budget = args.budget_per_dim * inst.dim
         for a in external:
             key = f"{inst.name}/{inst.dim}/{a}"
-            if key in results and len(results[key]["errors"]) >= args.seeds:
-                continue
-            t = time.time()
-            errs, evals = [], []
-            for s in range(args.seeds):
+            r = results.setdefault(key, {"errors": [], "evaluations": [], "seconds": 0.0,
+                                         "cpu_seconds": 0.0})
+            # Seeds in order, each saved when done: a stopped run resumes at the next seed.
+            for s in range(len(r["errors"]), args.seeds):
+                t, c = time.time(), time.process_time()
                 e, n = run_external(a, inst, s, budget)
-                errs.append(e)
-                evals.append(n)
-            results[key] = {"errors": errs, "evaluations": evals, "seconds": time.time() - t}
-            print(f"{key}: {cell(errs)} in {time.time() - t:.0f} s, median evals "
-                  f"{median(evals):.0f}", file=sys.stderr)
-            with open(args.out, "w") as fh:
-                json.dump(results, fh)
+                r["errors"].append(e)
+                r["evaluations"].append(n)
+                r["seconds"] += time.time() - t
+                r["cpu_seconds"] = r.get("cpu_seconds", 0.0) + time.process_time() - c
+                print(f"{key} seed {s}: error {e:.3e}, {n} evaluations, "
+                      f"{time.process_time() - c:.1f} s CPU", file=sys.stderr, flush=True)
+                with open(args.out, "w") as fh:
+                    json.dump(results, fh)
+            print(f"{key}: {cell(r['errors'])}, {r.get('cpu_seconds', 0.0):.0f} s CPU",
+                  file=sys.stderr, flush=True)
 
     # The table: swarm-opt's best algorithm per cell (by successes, then median) against each
     # external one, and whether it matches or beats the best external median.
@@ -310,10 +356,12 @@ def main():
         own = swarm.get((inst.name, inst.dim), {})
         if not own:
             continue
+        # The crate's best on the same seeds as the external columns (the first --seeds).
+        own = {k: v[:args.seeds] for k, v in own.items()}
         best_name, best = min(own.items(), key=lambda kv: (-sum(e <= SUCCESS for e in kv[1]),
                                                            median(kv[1])))
         ext = {a: results[f"{inst.name}/{inst.dim}/{a}"]["errors"][:args.seeds] for a in external
-               if f"{inst.name}/{inst.dim}/{a}" in results}
+               if results.get(f"{inst.name}/{inst.dim}/{a}", {}).get("errors")}
         if not ext:
             continue
         best_ext = min(median(v) for v in ext.values())
