@@ -158,6 +158,104 @@ fn tune_runs_every_algorithm_and_the_table_form() {
     assert!(text.contains("phase margin") && text.contains("generation"));
 }
 
+/// The most evaluations one generation can spend with the default config (three variables):
+/// NP = 50 for PSO and DE, 100 for jDE, 2·NP for PSO-DE (its DE step on each improved personal
+/// best), L-SHADE's initial 18·3 = 54, CMA-ES's λ (at most twice the last generation's: a
+/// restart doubles it), Nelder–Mead's 2·3 + 2.
+fn generation_bound(algorithm: &str, last_generation: f64) -> f64 {
+    match algorithm {
+        "pso" | "de" => 50.0,
+        "jde" => 100.0,
+        "pso-de" => 100.0,
+        "lshade" => 54.0,
+        "cmaes" => 2.0 * last_generation,
+        "nelder-mead" => 8.0,
+        other => panic!("no bound for {other}"),
+    }
+}
+
+/// `evaluations`, checked against the history, and the last generation's evaluations.
+fn spent(v: &serde_json::Value) -> (f64, f64) {
+    let evals: Vec<f64> = v["history"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|h| num(h, "evaluations"))
+        .collect();
+    assert!(evals.len() >= 2, "at least one generation: {evals:?}");
+    assert!(evals.windows(2).all(|w| w[0] <= w[1]), "{evals:?}");
+    let last = evals[evals.len() - 1];
+    approx::assert_relative_eq!(last, num(v, "evaluations"));
+    (last, last - evals[evals.len() - 2])
+}
+
+#[test]
+fn tune_spends_at_most_the_evaluation_budget_within_one_generation_of_it() {
+    for algo in [
+        "pso",
+        "de",
+        "pso-de",
+        "jde",
+        "lshade",
+        "cmaes",
+        "nelder-mead",
+    ] {
+        let v = json(&[
+            "tune",
+            "--algorithm",
+            algo,
+            "--evaluations",
+            "400",
+            "--json",
+        ]);
+        let (e, last) = spent(&v);
+        assert!(e <= 400.0, "{algo}: {e} evaluations > the budget 400");
+        assert!(
+            400.0 - e < generation_bound(algo, last),
+            "{algo}: stopped at {e}, more than one generation before the budget 400"
+        );
+        assert_eq!(
+            v["budget"],
+            serde_json::json!({"evaluations": 400, "generations": null})
+        );
+    }
+    // With --generations too, the first reached.
+    let v = json(&[
+        "tune",
+        "--algorithm",
+        "cmaes",
+        "--evaluations",
+        "100000",
+        "--generations",
+        "5",
+        "--json",
+    ]);
+    assert_eq!(v["history"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn tune_without_a_budget_gives_every_algorithm_the_papers_evaluations() {
+    // CMA-ES (λ = 7) gets NP × (G + 1) = 50 × 51 evaluations, not 50 generations (351).
+    let v = json(&["tune", "--algorithm", "cmaes", "--json"]);
+    let (e, last) = spent(&v);
+    assert!(
+        e <= 2550.0 && 2550.0 - e < generation_bound("cmaes", last),
+        "{e}"
+    );
+    assert_eq!(
+        v["budget"],
+        serde_json::json!({"evaluations": 2550, "generations": null})
+    );
+    // The paper's algorithms keep the paper's 50 generations: 2 550 evaluations for PSO.
+    let v = json(&["tune", "--algorithm", "pso", "--json"]);
+    assert_eq!(v["history"].as_array().unwrap().len(), 51);
+    approx::assert_relative_eq!(num(&v, "evaluations"), 2550.0);
+    assert_eq!(
+        v["budget"],
+        serde_json::json!({"evaluations": null, "generations": 50})
+    );
+}
+
 #[test]
 fn bad_input_exits_with_code_2() {
     assert_bad_input(&[
@@ -177,4 +275,9 @@ fn bad_input_exits_with_code_2() {
     assert_bad_input(&["tune", "--seed", "-1"]);
     assert_bad_input(&["tune", "--constraints", "penalty"]);
     assert_bad_input(&["tune", "--scale", "sqrt"]);
+    assert_bad_input(&["tune", "--evaluations", "0"]);
+    assert_bad_input(&["tune", "--evaluations", "-5"]);
+    assert_bad_input(&["tune", "--evaluations", "1000000000000"]);
+    // Below what PSO's initial population (NP = 50) spends.
+    assert_bad_input(&["tune", "--algorithm", "pso", "--evaluations", "49"]);
 }

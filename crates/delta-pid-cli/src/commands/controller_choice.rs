@@ -13,7 +13,8 @@ use delta_pid::freqspec::{DoubleIntegrator, LoopSpec, Series, SpecReport};
 use delta_pid::simulation::{JointController, Scenario, SeriesSink, TrackingMetrics};
 use delta_pid::swarm_opt::AnyAlgorithm;
 use delta_pid::tuning::{
-    AdrcBandwidths, FopidGains, TuningProblem, adrc_flat_phase, fopid_flat_phase, tune_problem,
+    AdrcBandwidths, Budget, FopidGains, TuningProblem, adrc_flat_phase, fopid_flat_phase,
+    tune_problem_within,
 };
 use serde_json::{Value, json};
 
@@ -417,47 +418,59 @@ pub(crate) fn simulate_choice(args: &SimulateArgs) -> Result<Option<SimulateChoi
     })
 }
 
-/// A tuning outcome as `tune` prints it: report, parameters, header, evaluations, feasibility.
-type Tuned = (SpecReport, Vec<(&'static str, f64)>, String, usize, bool);
+/// A tuning outcome as `tune` prints it: report, parameters, header, evaluations, generations,
+/// feasibility.
+type Tuned = (
+    SpecReport,
+    Vec<(&'static str, f64)>,
+    String,
+    usize,
+    usize,
+    bool,
+);
 
-/// `tune --controller fopid|adrc` with `algorithm`, `seed` and `generations`, on the default box
+/// `tune --controller fopid|adrc` with `algorithm`, `seed` and `budget`, on the default box
 /// of [`FopidGains`] / [`AdrcBandwidths`]; `None` for the PID.
 pub(crate) fn tune(
     family: Family,
     spec: &LoopSpec,
     algorithm: AnyAlgorithm,
     seed: u64,
-    generations: usize,
+    budget: Budget,
     as_json: bool,
 ) -> Output {
     let tuned: Result<Tuned, CliError> = match family {
         Family::Pid => unreachable_family(),
         Family::Adrc => {
             let p = TuningProblem::with(AdrcBandwidths::default(), adrc_flat_phase(*spec));
-            let o = tune_problem(&p, algorithm, seed, generations).map_err(CliError::failed)?;
+            let o = tune_problem_within(&p, algorithm, seed, budget)
+                .map_err(crate::commands::tune::budget_error)?;
             let header = adrc_header(&o.gains);
             Ok((
                 o.report,
                 adrc_params(&o.gains).to_vec(),
                 header,
                 o.evaluations,
+                o.generations,
                 o.feasible,
             ))
         }
         Family::Fopid => {
             let p = TuningProblem::with(FopidGains::default(), fopid_flat_phase(*spec));
-            let o = tune_problem(&p, algorithm, seed, generations).map_err(CliError::failed)?;
+            let o = tune_problem_within(&p, algorithm, seed, budget)
+                .map_err(crate::commands::tune::budget_error)?;
             let header = fopid_header(&o.gains);
             Ok((
                 o.report,
                 fopid_params(&o.gains).to_vec(),
                 header,
                 o.evaluations,
+                o.generations,
                 o.feasible,
             ))
         }
     };
-    let (r, params, header, evaluations, feasible) = tuned?;
+    let (r, params, header, evaluations, generations, feasible) = tuned?;
     let name = if family == Family::Adrc {
         "adrc"
     } else {
@@ -500,7 +513,7 @@ pub(crate) fn tune_tracking(
     use crate::commands::tune::{
         DEFAULT_RESTARTS, history_json, rms_by_scenario, tracking_objective,
     };
-    use delta_pid::tuning::{JointAdrc, JointFopid, TrackingScenario, tune_best_of};
+    use delta_pid::tuning::{JointAdrc, JointFopid, TrackingScenario, tune_best_of_within};
 
     let scenarios = args
         .scenarios
@@ -508,7 +521,7 @@ pub(crate) fn tune_tracking(
         .map_or_else(|| vec![TrackingScenario::Nominal], |s| s.0);
     let aggregate = args.aggregate.unwrap_or_default();
     let objective = tracking_objective(file, &scenarios, aggregate)?;
-    let generations = file.tuning()?.generation_budget();
+    let budget = crate::commands::tune::budget(args, file, &algorithm);
     let restarts = args.restarts.unwrap_or(DEFAULT_RESTARTS) as usize;
     let reference = match args.adrc_reference.unwrap_or_default() {
         ReferenceChoice::Position => AdrcReference::Position,
@@ -516,25 +529,25 @@ pub(crate) fn tune_tracking(
     };
     let outcome = match args.family.family {
         Family::Pid => return unreachable_family(),
-        Family::Fopid => tune_best_of(
+        Family::Fopid => tune_best_of_within(
             &TuningProblem::with(JointFopid::default(), objective),
             algorithm,
             args.seed,
-            generations,
+            budget,
             restarts,
         ),
-        Family::Adrc => tune_best_of(
+        Family::Adrc => tune_best_of_within(
             &TuningProblem::with(
                 JointAdrc::new(AdrcBandwidths::default(), reference),
                 objective,
             ),
             algorithm,
             args.seed,
-            generations,
+            budget,
             restarts,
         ),
     }
-    .map_err(CliError::failed)?;
+    .map_err(crate::commands::tune::budget_error)?;
     let (params, header, name) = match outcome.gains {
         JointController::Fopid { gains, .. } => {
             (fopid_params(&gains).to_vec(), fopid_header(&gains), "fopid")

@@ -5,8 +5,8 @@ use clap::{Args, ValueEnum};
 use delta_pid::simulation::{Scenario, ScenarioKind};
 use delta_pid::swarm_opt::{AnyAlgorithm, ConstraintHandling, GenerationRecord};
 use delta_pid::tuning::{
-    Aggregate, Eq23Pid, Tracking, TrackingReport, TrackingScenario, TuningProblem, analyse,
-    tune_best_of,
+    Aggregate, Budget, Eq23Pid, Tracking, TrackingReport, TrackingScenario, TuningProblem, analyse,
+    tune_best_of_within, tune_problem_within,
 };
 use serde_json::json;
 
@@ -31,9 +31,20 @@ pub(crate) struct TuneArgs {
     /// Population size NP (default: the config's, Table II: 50; DE and PSO-DE need >= 4).
     #[arg(long)]
     pub(crate) population: Option<usize>,
-    /// Generations after initialisation (default: the config's, Table II: 50).
+    /// Generations after initialisation (default: the config's, Table II: 50, for pso, de and
+    /// pso-de; see --evaluations for the others).
     #[arg(long)]
     pub(crate) generations: Option<usize>,
+    /// Budget of cost evaluations: the run stops before a generation that could take it past N,
+    /// so every algorithm spends at most N, within one generation of it (with --generations too,
+    /// the first reached; with --constraints resample a generation's retries can pass it; it is
+    /// also L-SHADE's and Nelder-Mead's own budget). Default when neither flag is given: jde,
+    /// lshade, cmaes and nelder-mead get NP x (G + 1) evaluations, NP the config's PSO-DE
+    /// population and G its generations (Table II: 50 x 51 = 2 550, what PSO and DE spend in G
+    /// generations); pso, de and pso-de run G generations as in the paper (PSO-DE spends NP +
+    /// its improved personal bests per generation).
+    #[arg(long, value_name = "N")]
+    pub(crate) evaluations: Option<u64>,
     /// Constraint handling: deb (feasibility rules) or resample (the paper's steps 2, 6, 13)
     /// (default: the config's, deb).
     #[arg(long, value_enum)]
@@ -198,6 +209,29 @@ pub(crate) fn history_json(history: &[GenerationRecord]) -> Vec<serde_json::Valu
         .collect()
 }
 
+/// A tuning run's error: an evaluation budget below what the algorithm's initialisation spends
+/// is the user's `--evaluations` (exit 2); anything else a failure while running.
+pub(crate) fn budget_error(e: delta_pid::Error) -> CliError {
+    match e {
+        delta_pid::Error::InvalidParameter {
+            name: "evaluations",
+            ..
+        } => CliError::Flag {
+            flag: "--evaluations".into(),
+            source: e,
+        },
+        other => CliError::failed(other),
+    }
+}
+
+/// `"budget": {"evaluations": N or null, "generations": G or null}` of `tune --json` (per run).
+pub(crate) fn budget_json(budget: Budget) -> serde_json::Value {
+    json!({
+        "evaluations": budget.evaluation_limit(),
+        "generations": budget.generation_limit(),
+    })
+}
+
 fn parse_algorithm(s: &str) -> Result<AnyAlgorithm, String> {
     s.parse()
         .map_err(|e: delta_pid::swarm_opt::Error| e.to_string())
@@ -211,8 +245,61 @@ fn constraints_name(c: Option<ConstraintHandling>) -> Option<&'static str> {
     })
 }
 
+/// The budget of one run of `algorithm` (see `--evaluations`): `--evaluations` and
+/// `--generations` as given; neither given, the paper's three algorithms run the config's
+/// generations and the others the evaluations PSO and DE spend in them, NP × (G + 1).
+pub(crate) fn budget(
+    args: &TuneArgs,
+    file: &crate::config::Config,
+    algorithm: &AnyAlgorithm,
+) -> Budget {
+    let o = &file.optimizer;
+    match (args.evaluations, args.generations) {
+        (Some(n), None) => Budget::evaluations(usize::try_from(n).unwrap_or(usize::MAX)),
+        (Some(n), Some(g)) => {
+            Budget::evaluations(usize::try_from(n).unwrap_or(usize::MAX)).with_generations(g)
+        }
+        (None, Some(g)) => Budget::generations(g),
+        (None, None) => match algorithm {
+            AnyAlgorithm::Pso(_) | AnyAlgorithm::De(_) | AnyAlgorithm::PsoDe(_) => {
+                Budget::generations(o.generations)
+            }
+            _ => Budget::evaluations(
+                o.pso_de
+                    .population()
+                    .saturating_mul(o.generations.saturating_add(1)),
+            ),
+        },
+    }
+}
+
+/// An evaluation budget is also the own budget of L-SHADE (its `MAX_NFE`, over which the
+/// population shrinks) and of Nelder–Mead (whose restarts stop at it), replacing the config's.
+fn with_own_budget(algorithm: AnyAlgorithm, budget: Budget) -> Result<AnyAlgorithm, CliError> {
+    let Some(n) = budget.evaluation_limit() else {
+        return Ok(algorithm);
+    };
+    let flag = |e: delta_pid::swarm_opt::Error| CliError::Flag {
+        flag: "--evaluations".into(),
+        source: e.into(),
+    };
+    Ok(match algorithm {
+        AnyAlgorithm::Lshade(l) => l.with_max_evaluations(n.max(1)).map_err(flag)?.into(),
+        AnyAlgorithm::NelderMead(nm) => nm.with_max_evaluations(n.max(1)).map_err(flag)?.into(),
+        other => other,
+    })
+}
+
 /// `delta-pid tune`.
 pub(crate) fn run(args: &TuneArgs) -> Output {
+    if let Some(n) = args.evaluations {
+        crate::limits::count(
+            crate::limits::Name::flag("--evaluations"),
+            n,
+            1,
+            crate::limits::MAX_EVALUATIONS as u64,
+        )?;
+    }
     let mut file = args.config.load()?;
     // Limits (crate::limits), before anything grows with the numbers.
     let named = args.algorithm.map(|a| file.optimizer.settings_of(a));
@@ -239,6 +326,8 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     if let Some(c) = args.constraints {
         algorithm = algorithm.with_constraint_handling(c.handling());
     }
+    let budget = budget(args, &file, &algorithm);
+    let algorithm = with_own_budget(algorithm, budget)?;
     if args.adrc_reference.is_some()
         && !(args.family.family == Family::Adrc && args.objective == ObjectiveChoice::Tracking)
     {
@@ -248,7 +337,7 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
     }
     crate::commands::tune_plant::check_flags(args)?;
     if args.plant.is_some() {
-        return crate::commands::tune_plant::run(args, algorithm, o.generations);
+        return crate::commands::tune_plant::run(args, algorithm, budget);
     }
     if args.family.family != Family::Pid {
         if args.scale.is_some() {
@@ -264,13 +353,12 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
                 "--scenarios, --aggregate and --restarts need --objective tracking".into(),
             ));
         }
-        let generations = o.generations;
         return controller_choice::tune(
             args.family.family,
             &file.spec,
             algorithm,
             args.seed,
-            generations,
+            budget,
             args.json,
         );
     }
@@ -282,11 +370,12 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
             "--scenarios, --aggregate and --restarts need --objective tracking".into(),
         ));
     }
-    let scale = o.scale;
-    let config = file.tuning()?.algorithm(algorithm).seed(args.seed);
+    let scale = file.optimizer.scale;
+    let problem = file.tuning()?.problem();
     let population = algorithm.population();
     let constraints = constraints_name(algorithm.constraint_handling());
-    let outcome = config.tune().map_err(CliError::failed)?;
+    let outcome =
+        tune_problem_within(&problem, algorithm, args.seed, budget).map_err(budget_error)?;
     // The specs of the returned gains, re-checked with the general analysis.
     let spec = file.spec;
     let report = analyse(&outcome.gains, &spec).map_err(CliError::failed)?;
@@ -306,6 +395,7 @@ pub(crate) fn run(args: &TuneArgs) -> Output {
             json!(outcome.feasible && report.feasible()),
         );
         obj.insert("evaluations".into(), json!(outcome.evaluations));
+        obj.insert("budget".into(), budget_json(budget));
         obj.insert("history".into(), json!(history));
         obj.insert(
             "objective".into(),
@@ -350,10 +440,10 @@ fn run_tracking(args: &TuneArgs, file: &crate::config::Config, algorithm: AnyAlg
     let objective = tracking_objective(file, &scenarios, aggregate)?;
     let scale = args.scale.unwrap_or(ScaleChoice::Log);
     let problem = TuningProblem::with(Eq23Pid::new(file.bounds, scale.scale()), objective);
-    let generations = file.tuning()?.generation_budget();
+    let budget = budget(args, file, &algorithm);
     let restarts = args.restarts.unwrap_or(DEFAULT_RESTARTS) as usize;
-    let outcome = tune_best_of(&problem, algorithm, args.seed, generations, restarts)
-        .map_err(CliError::failed)?;
+    let outcome = tune_best_of_within(&problem, algorithm, args.seed, budget, restarts)
+        .map_err(budget_error)?;
     let spec_report = analyse(&outcome.gains, &file.spec).map_err(CliError::failed)?;
     let tracking = &outcome.report;
     let feasible = outcome.feasible && spec_report.feasible();
@@ -372,6 +462,7 @@ fn run_tracking(args: &TuneArgs, file: &crate::config::Config, algorithm: AnyAlg
         obj.insert("generations".into(), json!(outcome.generations));
         obj.insert("feasible".into(), json!(feasible));
         obj.insert("evaluations".into(), json!(outcome.evaluations));
+        obj.insert("budget".into(), budget_json(budget));
         obj.insert("history".into(), json!(history));
         obj.insert(
             "objective".into(),

@@ -20,8 +20,8 @@ use clap::ValueEnum;
 use delta_pid::freqspec::{Crossing, Stability, TransferFunction};
 use delta_pid::swarm_opt::AnyAlgorithm;
 use delta_pid::tuning::{
-    FilterRule, PidBox, PidForm, PlantObjective, PlantReport, PlantSpec, SpecOutcome, TuningPlant,
-    plant_problem, tune_problem,
+    Budget, FilterRule, PidBox, PidForm, PlantObjective, PlantReport, PlantSpec, SpecOutcome,
+    TuningPlant, plant_problem, tune_problem_within,
 };
 use serde::Serialize;
 
@@ -254,7 +254,7 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 /// `delta-pid tune --plant ...` with the already configured `algorithm`.
-pub(crate) fn run(args: &TuneArgs, algorithm: AnyAlgorithm, generations: usize) -> Output {
+pub(crate) fn run(args: &TuneArgs, algorithm: AnyAlgorithm, budget: Budget) -> Output {
     let plant_flag = args.plant.as_deref().unwrap_or_default();
     let rational: TransferFunction = parse_plant("--plant", plant_flag)?;
     let delay = args.delay.unwrap_or(0.0);
@@ -298,8 +298,8 @@ pub(crate) fn run(args: &TuneArgs, algorithm: AnyAlgorithm, generations: usize) 
                 source: e,
             }
         })?;
-    let outcome =
-        tune_problem(&problem, algorithm, args.seed, generations).map_err(CliError::failed)?;
+    let outcome = tune_problem_within(&problem, algorithm, args.seed, budget)
+        .map_err(crate::commands::tune::budget_error)?;
     let r: &PlantReport = &outcome.report;
     let c = outcome.gains;
     if args.json {

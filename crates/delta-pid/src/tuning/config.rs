@@ -4,10 +4,14 @@
 use crate::Error;
 use crate::controllers::StandardPid;
 use crate::freqspec::{LoopSpec, SpecReport};
-use crate::swarm_opt::{AnyAlgorithm, ConstraintHandling, GenerationRecord, Runner, defaults};
+use crate::swarm_opt::{
+    AnyAlgorithm, AnyState, ConstraintHandling, GenerationRecord, Population, Runner, State,
+    defaults,
+};
 use crate::tuning::gains::GainBounds;
 use crate::tuning::generic::{Parameterisation, TuningObjective, TuningProblem, TuningReport};
 use crate::tuning::problem::SearchScale;
+use core::ops::ControlFlow;
 
 /// Everything that defines one tuning run; [`TuningConfig::paper`] is the paper's setting.
 ///
@@ -223,7 +227,8 @@ pub fn tune(config: &TuningConfig) -> Result<TuningOutcome, Error> {
 }
 
 /// Solves any [`TuningProblem`] with `algorithm` from `seed` for `generations` generations, and
-/// reports the best controller with the objective's full analysis.
+/// reports the best controller with the objective's full analysis
+/// ([`tune_problem_within`] with [`Budget::generations`]).
 ///
 /// # Errors
 /// [`Error::Optimizer`] for an optimizer failure; the decoder's or the objective's error if the
@@ -239,10 +244,143 @@ where
     O: TuningObjective<P::Controller> + Sync,
     O::Report: TuningReport,
 {
-    let report = Runner::new(problem, algorithm)
-        .seed(seed)
-        .max_generations(generations)
-        .run()?;
+    tune_problem_within(problem, algorithm, seed, Budget::generations(generations))
+}
+
+/// How long one tuning run may go on: a number of generations, a number of cost evaluations, or
+/// both (the run stops at the first reached).
+///
+/// Generations are a fair budget only between algorithms that spend the same per generation: at
+/// the paper's 50 generations PSO and DE (NP = 50) spend 2 550 evaluations, CMA-ES (λ = 7 for
+/// three variables) 351. An evaluation budget is the same for all: the run stops **before** a
+/// generation that could take it past the budget, so it spends at most the budget and stops
+/// within one generation of it. "Could" is the generation's most evaluations under Deb's rules:
+/// NP for PSO, DE and jDE, 2·NP for PSO-DE (its DE step on every improved personal best), the
+/// current population for L-SHADE, the current λ for CMA-ES (a restart has already doubled it),
+/// 2·D + 2 for Nelder–Mead (a shrink, or a restart's new simplex with mirrored vertices).
+/// Resampling retries (`ConstraintHandling::Resample`) are not bounded that way: a generation
+/// that resamples can pass the budget by its retries, and the run then stops there.
+///
+/// # Example
+/// ```
+/// use delta_pid::swarm_opt::{CmaEs, Pso};
+/// use delta_pid::tuning::{Budget, TuningConfig, tune_problem_within};
+/// let problem = TuningConfig::paper().problem();
+/// let budget = Budget::evaluations(500);
+/// for algorithm in [Pso::default().into(), CmaEs::default().into()] {
+///     let out = tune_problem_within(&problem, algorithm, 1, budget)?;
+///     // PSO: NP = 50, 9 generations after the initial population; CMA-ES: λ = 7 per generation.
+///     assert!(out.evaluations <= 500 && out.evaluations > 500 - 50);
+/// }
+/// # Ok::<(), delta_pid::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Budget {
+    generations: Option<usize>,
+    evaluations: Option<usize>,
+}
+
+impl Budget {
+    /// `generations` generations after the initial population.
+    #[must_use]
+    pub fn generations(generations: usize) -> Self {
+        Self {
+            generations: Some(generations),
+            evaluations: None,
+        }
+    }
+
+    /// At most `evaluations` cost evaluations (the initial population's included).
+    #[must_use]
+    pub fn evaluations(evaluations: usize) -> Self {
+        Self {
+            generations: None,
+            evaluations: Some(evaluations),
+        }
+    }
+
+    /// Also stop after `generations` generations.
+    #[must_use]
+    pub fn with_generations(mut self, generations: usize) -> Self {
+        self.generations = Some(generations);
+        self
+    }
+
+    /// The generation limit, if any.
+    #[must_use]
+    pub fn generation_limit(&self) -> Option<usize> {
+        self.generations
+    }
+
+    /// The evaluation limit, if any.
+    #[must_use]
+    pub fn evaluation_limit(&self) -> Option<usize> {
+        self.evaluations
+    }
+
+    /// The most evaluations the next generation of `algorithm` can spend from `state`, without
+    /// resampling retries (see the type's docs).
+    #[must_use]
+    pub fn next_generation_bound(algorithm: &AnyAlgorithm, state: &AnyState) -> usize {
+        match state {
+            AnyState::Cma(s) => s.population(),
+            AnyState::Simplex(s) => 2 * s.dimension() + 2,
+            other => {
+                let np = other.as_population().map_or(0, Population::population);
+                match algorithm {
+                    AnyAlgorithm::PsoDe(_) => 2 * np,
+                    _ => np,
+                }
+            }
+        }
+    }
+}
+
+/// Solves any [`TuningProblem`] with `algorithm` from `seed` within `budget` (see [`Budget`]),
+/// and reports the best controller with the objective's full analysis.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`evaluations`) if the algorithm's initialisation alone spends
+/// more than the evaluation budget; [`Error::Optimizer`] for an optimizer failure; the
+/// decoder's or the objective's error if the best point cannot be decoded or re-analysed (it
+/// always can when it is feasible).
+pub fn tune_problem_within<P, O>(
+    problem: &TuningProblem<P, O>,
+    algorithm: AnyAlgorithm,
+    seed: u64,
+    budget: Budget,
+) -> Result<TuningOutcome<P::Controller, O::Report>, Error>
+where
+    P: Parameterisation + Sync,
+    O: TuningObjective<P::Controller> + Sync,
+    O::Report: TuningReport,
+{
+    let mut runner = Runner::new(problem, algorithm).seed(seed);
+    runner = match budget.generations {
+        Some(g) => runner.max_generations(g),
+        None => runner.unlimited_generations(),
+    };
+    if let Some(limit) = budget.evaluations {
+        runner = runner.max_evaluations(limit).monitor(move |_, state| {
+            let next = Budget::next_generation_bound(&algorithm, state);
+            if state.evaluations().saturating_add(next) > limit {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+    }
+    let report = runner.run()?;
+    let over = budget
+        .evaluations
+        .filter(|&limit| report.evaluations > limit);
+    if let (Some(limit), 0) = (over, report.generations) {
+        return Err(Error::InvalidParameter {
+            name: "evaluations",
+            value: limit as f64,
+            reason: "fewer than the algorithm's initialisation spends",
+        });
+    }
     let gains = problem.decode(&report.x)?;
     let analysis = problem.objective().report(&gains)?;
     Ok(TuningOutcome {

@@ -115,7 +115,7 @@ mod problem;
 mod study;
 mod tracking;
 
-pub use config::{TuningConfig, TuningOutcome, tune, tune_problem};
+pub use config::{Budget, TuningConfig, TuningOutcome, tune, tune_problem, tune_problem_within};
 pub use gains::GainBounds;
 pub use generic::{
     Eq23Pid, FlatPhase, GeneralFlatPhase, Parameterisation, TuningObjective, TuningProblem,
@@ -137,7 +137,7 @@ pub use study::{
 };
 pub use tracking::{
     Aggregate, SURROGATE_MAX_ERROR, ScenarioTracking, Tracking, TrackingPareto, TrackingReport,
-    TrackingScenario, restart_seed, rms_position, tune_best_of,
+    TrackingScenario, restart_seed, rms_position, tune_best_of, tune_best_of_within,
 };
 
 use crate::Error;

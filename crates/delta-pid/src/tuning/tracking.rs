@@ -63,7 +63,7 @@ use crate::freqspec::{DoubleIntegrator, LoopSpec, Series, SpecReport};
 use crate::nalgebra::{Matrix3, SVector};
 use crate::simulation::{Controller, JointController, Scenario, SimulationResult, TrackingMetrics};
 use crate::swarm_opt::{AnyAlgorithm, MultiProblem};
-use crate::tuning::config::{TuningOutcome, tune_problem};
+use crate::tuning::config::{Budget, TuningOutcome, tune_problem_within};
 use crate::tuning::generic::{
     Eq23Pid, FlatPhase, GeneralFlatPhase, Parameterisation, TuningObjective, TuningProblem,
     TuningReport,
@@ -829,20 +829,46 @@ pub fn restart_seed(seed: u64, k: usize) -> u64 {
     seed.wrapping_add((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15))
 }
 
-/// [`tune_problem`] from `restarts` seeds ([`restart_seed`]), keeping the best outcome by Deb's
+/// [`tune_problem`](crate::tuning::tune_problem) from `restarts` seeds ([`restart_seed`]), keeping the best outcome by Deb's
 /// rules (feasible first, then the lower cost; ties to the earlier restart), with the
 /// evaluations of every restart summed. A multimodal objective such as [`Tracking`] (a PD family
 /// with Ti → ∞ and a PID family with Ti ≈ Td attract the swarm; `docs/tuning.md`) makes single
 /// runs land in either; independent restarts make the better one near certain. `restarts = 1`
-/// is [`tune_problem`].
+/// is [`tune_problem`](crate::tuning::tune_problem). [`tune_best_of_within`] with [`Budget::generations`].
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for `restarts == 0`; otherwise as [`tune_problem`].
+/// [`Error::InvalidParameter`] for `restarts == 0`; otherwise as [`tune_problem`](crate::tuning::tune_problem).
 pub fn tune_best_of<P, O>(
     problem: &TuningProblem<P, O>,
     algorithm: AnyAlgorithm,
     seed: u64,
     generations: usize,
+    restarts: usize,
+) -> Result<TuningOutcome<P::Controller, O::Report>, Error>
+where
+    P: Parameterisation + Sync,
+    O: TuningObjective<P::Controller> + Sync,
+    O::Report: TuningReport,
+{
+    tune_best_of_within(
+        problem,
+        algorithm,
+        seed,
+        Budget::generations(generations),
+        restarts,
+    )
+}
+
+/// [`tune_best_of`] with each restart's run within `budget` ([`tune_problem_within`]; the
+/// reported evaluations are the sum over the restarts, at most `restarts` times the budget).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `restarts == 0`; otherwise as [`tune_problem_within`].
+pub fn tune_best_of_within<P, O>(
+    problem: &TuningProblem<P, O>,
+    algorithm: AnyAlgorithm,
+    seed: u64,
+    budget: Budget,
     restarts: usize,
 ) -> Result<TuningOutcome<P::Controller, O::Report>, Error>
 where
@@ -860,7 +886,7 @@ where
     let mut best: Option<TuningOutcome<P::Controller, O::Report>> = None;
     let mut evaluations = 0;
     for k in 0..restarts {
-        let outcome = tune_problem(problem, algorithm, restart_seed(seed, k), generations)?;
+        let outcome = tune_problem_within(problem, algorithm, restart_seed(seed, k), budget)?;
         evaluations += outcome.evaluations;
         let better = best.as_ref().is_none_or(|b| {
             (outcome.feasible && !b.feasible)
