@@ -474,20 +474,10 @@ impl Config {
                 if written.is_empty() {
                     written = written_values(text, "robot.geometry");
                 }
+                let (fields, line) = as_written(text, &written, fields, line);
                 ConfigError::Model {
-                    fields: if written.is_empty() {
-                        fields
-                    } else {
-                        written
-                            .iter()
-                            .map(|(f, _)| f.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    },
-                    line: written
-                        .first()
-                        .map(|(_, at)| line_of_offset(text, *at))
-                        .or(line),
+                    fields,
+                    line,
                     theta,
                     time,
                 }
@@ -526,20 +516,10 @@ impl Config {
                 source,
             } => {
                 let written = written_fields(&text, &["robot", "simulation", "robustness"]);
+                let (fields, line) = as_written(&text, &written, fields, line);
                 ConfigError::Run {
-                    fields: if written.is_empty() {
-                        fields
-                    } else {
-                        written
-                            .iter()
-                            .map(|(f, _)| f.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    },
-                    line: written
-                        .first()
-                        .map(|(_, at)| line_of_offset(&text, *at))
-                        .or(line),
+                    fields,
+                    line,
                     scenario,
                     source,
                 }
@@ -1227,6 +1207,27 @@ fn written_values(text: &str, section: &str) -> Vec<(String, usize)> {
         .collect();
     out.sort_by_key(|(_, at)| *at);
     out
+}
+
+/// The fields of an error as the file writes them (`written`: field and byte offset), with the
+/// line of the first; the library's own `fields` and `line` when the file writes none.
+fn as_written(
+    text: &str,
+    written: &[(String, usize)],
+    fields: String,
+    line: Option<usize>,
+) -> (String, Option<usize>) {
+    match written.first() {
+        None => (fields, line),
+        Some((_, at)) => (
+            written
+                .iter()
+                .map(|(f, _)| f.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+            Some(line_of_offset(text, *at)),
+        ),
+    }
 }
 
 /// 1-based line of a byte offset.

@@ -363,23 +363,7 @@ fn a_plant_tune_is_bit_identical_serial_and_parallel() {
         grid(),
     )
     .unwrap();
-    let algorithm = AnyAlgorithm::from(PsoDe::TABLE_II)
-        .with_population(10)
-        .unwrap();
-    let serial = Runner::new(&p, algorithm)
-        .seed(3)
-        .max_generations(5)
-        .run()
-        .unwrap();
-    let parallel = Runner::new(Parallel(&p), algorithm)
-        .seed(3)
-        .max_generations(5)
-        .run()
-        .unwrap();
-    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-    assert_eq!(bits(&serial.x), bits(&parallel.x));
-    assert_eq!(serial.objective.to_bits(), parallel.objective.to_bits());
-    assert_eq!(serial.history, parallel.history);
+    assert_serial_equals_parallel(&p, 10, 3, 5);
 }
 
 #[test]
@@ -557,17 +541,28 @@ fn a_time_domain_tune_with_a_gain_margin_is_bit_identical_serial_and_parallel() 
         grid(),
     )
     .unwrap();
+    assert_serial_equals_parallel(&p, 8, 5, 3);
+}
+
+/// PSO-DE (Table II at population `np`) from `seed` for `generations`, serial and `Parallel`:
+/// the same bits (point, cost, history).
+fn assert_serial_equals_parallel<P: Problem + Sync>(
+    p: &P,
+    np: usize,
+    seed: u64,
+    generations: usize,
+) {
     let algorithm = AnyAlgorithm::from(PsoDe::TABLE_II)
-        .with_population(8)
+        .with_population(np)
         .unwrap();
-    let serial = Runner::new(&p, algorithm)
-        .seed(5)
-        .max_generations(3)
+    let serial = Runner::new(p, algorithm)
+        .seed(seed)
+        .max_generations(generations)
         .run()
         .unwrap();
-    let parallel = Runner::new(Parallel(&p), algorithm)
-        .seed(5)
-        .max_generations(3)
+    let parallel = Runner::new(Parallel(p), algorithm)
+        .seed(seed)
+        .max_generations(generations)
         .run()
         .unwrap();
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();

@@ -1084,19 +1084,7 @@ pub struct StepWorkspace {
 
 /// Removes leading zeros in place, with [`TransferFunction::new`]'s checks.
 fn trim_in_place(which: &'static str, p: &mut Vec<f64>) -> Result<()> {
-    if p.iter().any(|c| !c.is_finite()) {
-        return Err(FreqSpecError::InvalidPolynomial {
-            which,
-            reason: "non-finite coefficient",
-        });
-    }
-    let first = p
-        .iter()
-        .position(|&c| c != 0.0)
-        .ok_or(FreqSpecError::InvalidPolynomial {
-            which,
-            reason: "empty or identically zero",
-        })?;
+    let first = crate::tf::leading_zeros(which, p)?;
     p.drain(..first);
     Ok(())
 }

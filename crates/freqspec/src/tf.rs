@@ -28,20 +28,24 @@ pub struct TransferFunction {
 }
 
 fn trim(which: &'static str, p: &[f64]) -> Result<Vec<f64>> {
+    Ok(p[leading_zeros(which, p)?..].to_vec())
+}
+
+/// The number of leading zeros of `p`, after [`TransferFunction::new`]'s checks (finite
+/// coefficients, not identically zero).
+pub(crate) fn leading_zeros(which: &'static str, p: &[f64]) -> Result<usize> {
     if p.iter().any(|c| !c.is_finite()) {
         return Err(FreqSpecError::InvalidPolynomial {
             which,
             reason: "non-finite coefficient",
         });
     }
-    let first = p
-        .iter()
+    p.iter()
         .position(|&c| c != 0.0)
         .ok_or(FreqSpecError::InvalidPolynomial {
             which,
             reason: "empty or identically zero",
-        })?;
-    Ok(p[first..].to_vec())
+        })
 }
 
 /// Roots, splitting off exact roots at the origin (trailing zero coefficients) first.
