@@ -24,6 +24,7 @@ mod population;
 mod problem;
 mod runner;
 mod state;
+mod uniform;
 mod wrappers;
 
 pub use algorithm::{Algorithm, AnyAlgorithm, AnyState};

@@ -30,6 +30,7 @@ use crate::params::{
 };
 use crate::population::{Population, Rows, TrialRow};
 use crate::problem::Problem;
+use crate::uniform::{self, Words};
 use crate::{Error, defaults};
 use rand::Rng;
 
@@ -128,7 +129,8 @@ impl PsoSettings {
 
 /// Writes the moved particle (eqs. 30–31, against the row's global best) into the trial row,
 /// with its new velocity; out-of-box coordinates are repaired by `boundary`. Draws r1, r2 per
-/// dimension, in dimension order.
+/// dimension, in dimension order (under a rule that draws nothing, a block of them at a time with
+/// one `fill_bytes`: the same numbers for ChaCha8 and rand's generators, see the crate README).
 #[inline]
 pub fn move_particle<R: Rng + ?Sized>(
     row: TrialRow<'_>,
@@ -136,35 +138,98 @@ pub fn move_particle<R: Rng + ?Sized>(
     k: &PsoSettings,
     boundary: BoundaryHandling,
 ) {
+    move_particle_with(row, rng, k, boundary, &mut Words::new());
+}
+
+/// [`move_particle`] with the caller's block buffer (one per generation).
+#[inline]
+pub(crate) fn move_particle_with<R: Rng + ?Sized>(
+    row: TrialRow<'_>,
+    rng: &mut R,
+    k: &PsoSettings,
+    boundary: BoundaryHandling,
+    words: &mut Words,
+) {
+    if uniform::draws(boundary) {
+        return move_one_by_one(row, rng, k, boundary);
+    }
     let d = row.dimension;
     let own = &row.personal_bests[row.index * d..][..d];
     let global = &row.personal_bests[row.best * d..][..d];
     let (bounds, position, velocity) = (&row.bounds[..d], &row.position[..d], &row.velocity[..d]);
     let (trial, trial_velocity) = (&mut row.trial[..d], &mut row.trial_velocity[..d]);
-    let &PsoSettings {
-        chi,
-        c1,
-        c2,
-        velocity_clamp,
-    } = k;
+    // The rule draws nothing: r1, r2 of `CHUNK` coordinates at a time, in one block read, and
+    // the rare out-of-box coordinates repaired afterwards (the rule's result does not depend on
+    // when it runs).
+    const CHUNK: usize = uniform::WORDS / 2;
+    let mut outside = false;
+    let mut start = 0;
+    while start < d {
+        let n = CHUNK.min(d - start);
+        let r = &words.fill(rng, 2 * n)[..2 * n];
+        let s = start..start + n;
+        let m = Move {
+            k: *k,
+            own: &own[s.clone()],
+            global: &global[s.clone()],
+            bounds: &bounds[s.clone()],
+            position: &position[s.clone()],
+            velocity: &velocity[s.clone()],
+        };
+        let (trial, trial_velocity) = (&mut trial[s.clone()], &mut trial_velocity[s]);
+        for t in 0..n {
+            let (moved, v) = m.coordinate(
+                t,
+                uniform::unit_le(r[2 * t]),
+                uniform::unit_le(r[2 * t + 1]),
+            );
+            let (lo, hi) = m.bounds[t];
+            trial[t] = moved;
+            trial_velocity[t] = v;
+            outside |= !(moved >= lo && moved <= hi);
+        }
+        start += n;
+    }
+    if outside {
+        for j in 0..d {
+            let (lo, hi) = bounds[j];
+            let moved = trial[j];
+            if !(moved >= lo && moved <= hi) {
+                let (x, rule) = boundary.apply(moved, lo, hi, rng);
+                trial[j] = x;
+                trial_velocity[j] = rule.of(trial_velocity[j]);
+            }
+        }
+    }
+}
+
+/// [`move_particle`] drawing r1, r2 one coordinate at a time (a rule that draws may draw
+/// between two coordinates).
+fn move_one_by_one<R: Rng + ?Sized>(
+    row: TrialRow<'_>,
+    rng: &mut R,
+    k: &PsoSettings,
+    boundary: BoundaryHandling,
+) {
+    let d = row.dimension;
+    let (bounds, trial, trial_velocity) = (
+        &row.bounds[..d],
+        &mut row.trial[..d],
+        &mut row.trial_velocity[..d],
+    );
+    let m = Move {
+        k: *k,
+        own: &row.personal_bests[row.index * d..][..d],
+        global: &row.personal_bests[row.best * d..][..d],
+        bounds,
+        position: &row.position[..d],
+        velocity: &row.velocity[..d],
+    };
     for j in 0..d {
-        let (lo, hi) = bounds[j];
-        let x = position[j];
         let r1: f64 = rng.random();
         let r2: f64 = rng.random();
-        let vmax = velocity_clamp * (hi - lo);
-        let v = chi * (velocity[j] + c1 * r1 * (own[j] - x) + c2 * r2 * (global[j] - x));
-        // `clamp(-vmax, vmax)` without its assertion (a frozen variable with no clamp gives
-        // vmax = ∞ · 0 = NaN: the velocity is then left as it is; the boundary rule fixes x).
-        let v = if v < -vmax {
-            -vmax
-        } else if v > vmax {
-            vmax
-        } else {
-            v
-        };
-        let moved = x + v;
-        // Inside the box (the common case) the boundary rule keeps both and draws nothing.
+        let (moved, v) = m.coordinate(j, r1, r2);
+        let (lo, hi) = bounds[j];
         if moved >= lo && moved <= hi {
             trial[j] = moved;
             trial_velocity[j] = v;
@@ -173,6 +238,40 @@ pub fn move_particle<R: Rng + ?Sized>(
             trial[j] = x;
             trial_velocity[j] = rule.of(v);
         }
+    }
+}
+
+/// One particle's inputs to eq. (30), sliced to the dimension.
+struct Move<'a> {
+    k: PsoSettings,
+    own: &'a [f64],
+    global: &'a [f64],
+    bounds: &'a [(f64, f64)],
+    position: &'a [f64],
+    velocity: &'a [f64],
+}
+
+impl Move<'_> {
+    /// Coordinate `j` moved with uniforms `r1`, `r2`: the new position before the boundary rule
+    /// and the clamped velocity.
+    #[inline(always)]
+    fn coordinate(&self, j: usize, r1: f64, r2: f64) -> (f64, f64) {
+        let PsoSettings {
+            chi,
+            c1,
+            c2,
+            velocity_clamp,
+        } = self.k;
+        let (lo, hi) = self.bounds[j];
+        let x = self.position[j];
+        let vmax = velocity_clamp * (hi - lo);
+        let v =
+            chi * (self.velocity[j] + c1 * r1 * (self.own[j] - x) + c2 * r2 * (self.global[j] - x));
+        // `clamp(-vmax, vmax)` without its assertion (a frozen variable with no clamp gives
+        // vmax = ∞ · 0 = NaN: the velocity is then left as it is; the boundary rule fixes x).
+        let v = if v < -vmax { -vmax } else { v };
+        let v = if v > vmax { vmax } else { v };
+        (x + v, v)
     }
 }
 
@@ -190,8 +289,9 @@ pub fn generation<P: Problem + ?Sized, R: Rng + ?Sized>(
     boundary: BoundaryHandling,
     constraints: ConstraintHandling,
 ) -> Result<(), Error> {
+    let mut words = Words::new();
     pop.generate_and_evaluate(problem, rng, constraints, Rows::All, |row, rng| {
-        move_particle(row, rng, k, boundary);
+        move_particle_with(row, rng, k, boundary, &mut words);
     })?;
     for i in 0..pop.population() {
         pop.commit_trial(i);
@@ -325,5 +425,84 @@ mod tests {
             .unwrap();
         assert_eq!(report.x[1].to_bits(), 0.25f64.to_bits());
         assert!(report.objective.is_finite());
+    }
+
+    /// The block read of r1, r2 (a rule that draws nothing) moves every coordinate as drawing
+    /// them one at a time does, bit for bit, and leaves the stream at the same place: for
+    /// dimensions around the block size, with coordinates pushed out of the box on both sides.
+    #[test]
+    fn block_move_is_the_one_by_one_move() {
+        use rand::{RngCore, SeedableRng};
+        use rand_chacha::ChaCha8Rng;
+        for d in [1usize, 2, 31, 32, 33, 64, 65, 100] {
+            let bounds: Vec<(f64, f64)> =
+                (0..d).map(|j| (-1.0 - j as f64, 2.0 + j as f64)).collect();
+            let mut rng = ChaCha8Rng::seed_from_u64(d as u64);
+            let mut row = |_| -> Vec<f64> {
+                bounds
+                    .iter()
+                    .map(|&(lo, hi)| lo + (hi - lo) * rng.random::<f64>())
+                    .collect()
+            };
+            let (position, own_best) = (row(0), row(1));
+            let global_best = row(2);
+            // Large velocities: many coordinates leave the box.
+            let velocity: Vec<f64> = row(3).iter().map(|v| 4.0 * v).collect();
+            let personal_bests = [own_best, global_best].concat();
+            for rule in [BoundaryHandling::Clamp, BoundaryHandling::Reflect] {
+                for skip in [0usize, 1, 7] {
+                    let mut out = [(vec![0.0; d], vec![0.0; d]), (vec![0.0; d], vec![0.0; d])];
+                    let mut rngs = [ChaCha8Rng::seed_from_u64(9), ChaCha8Rng::seed_from_u64(9)];
+                    for r in &mut rngs {
+                        for _ in 0..skip {
+                            r.next_u32();
+                        }
+                    }
+                    for (which, ((trial, trial_velocity), r)) in
+                        out.iter_mut().zip(&mut rngs).enumerate()
+                    {
+                        let row = TrialRow {
+                            index: 0,
+                            dimension: d,
+                            bounds: &bounds,
+                            position: &position,
+                            velocity: &velocity,
+                            personal_bests: &personal_bests,
+                            best: 1,
+                            trial,
+                            trial_velocity,
+                        };
+                        if which == 0 {
+                            move_particle(row, r, &PsoSettings::default(), rule);
+                        } else {
+                            move_one_by_one(row, r, &PsoSettings::default(), rule);
+                        }
+                    }
+                    let [(xa, va), (xb, vb)] = &out;
+                    let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(xa), bits(xb), "d {d}, {rule:?}, skip {skip}");
+                    assert_eq!(bits(va), bits(vb), "d {d}, {rule:?}, skip {skip}");
+                    assert!(
+                        xa.iter()
+                            .zip(&bounds)
+                            .all(|(x, &(lo, hi))| *x >= lo && *x <= hi)
+                    );
+                    // Not vacuous: under Clamp some coordinates were repaired onto a bound.
+                    let at_bound = xa
+                        .iter()
+                        .zip(&bounds)
+                        .filter(|(x, (lo, hi))| {
+                            x.to_bits() == lo.to_bits() || x.to_bits() == hi.to_bits()
+                        })
+                        .count();
+                    assert!(
+                        d < 31 || rule != BoundaryHandling::Clamp || at_bound > 0,
+                        "d {d}"
+                    );
+                    let [a, b] = &mut rngs;
+                    assert_eq!(a.next_u64(), b.next_u64(), "d {d}, {rule:?}, skip {skip}");
+                }
+            }
+        }
     }
 }

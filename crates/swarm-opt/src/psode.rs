@@ -30,7 +30,8 @@ use crate::handling::{BoundaryHandling, ConstraintHandling};
 use crate::params::{common_settings, swarm_settings, validated_settings, variation_settings};
 use crate::population::{Population, Rows};
 use crate::problem::Problem;
-use crate::pso::{PsoSettings, generation, move_particle};
+use crate::pso::{PsoSettings, generation, move_particle_with};
+use crate::uniform::Words;
 use crate::{Error, defaults};
 use rand::Rng;
 
@@ -125,10 +126,11 @@ impl PsoDe {
         rng: &mut R,
     ) -> Result<(), Error> {
         let (pso, de, boundary) = (self.swarm, self.variation, self.boundary);
+        let mut words = Words::new();
         for i in 0..s.population() {
             // Steps 6–7: move and evaluate particle i (regenerated while infeasible if asked).
             s.generate_and_evaluate(problem, rng, self.constraints, Rows::One(i), |row, rng| {
-                move_particle(row, rng, &pso, boundary);
+                move_particle_with(row, rng, &pso, boundary, &mut words);
             })?;
             s.commit_trial(i);
             // Step 8.
