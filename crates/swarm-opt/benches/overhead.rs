@@ -149,6 +149,11 @@ fn overhead_d30(c: &mut Criterion) {
                 .with_max_evaluations(EVALUATIONS)
                 .expect("budget > 0")
                 .into(),
+            // Its own budget (1 000 by default, a polish's) would stop it after 1 002.
+            AnyAlgorithm::NelderMead(n) => n
+                .with_max_evaluations(EVALUATIONS)
+                .expect("budget > 0")
+                .into(),
             other => other,
         };
         let run = || {

@@ -56,6 +56,11 @@ fn main() {
             .with_max_evaluations(EVALUATIONS)
             .expect("budget > 0")
             .into(),
+        // Its own budget (1 000 by default, a polish's) would stop it after 1 002.
+        AnyAlgorithm::NelderMead(n) => n
+            .with_max_evaluations(EVALUATIONS)
+            .expect("budget > 0")
+            .into(),
         other => other,
     };
     let report = profiled_run(&problem, algorithm);

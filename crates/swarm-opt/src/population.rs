@@ -96,6 +96,8 @@ pub struct Population {
     best: usize,
 
     improved: Vec<bool>,
+    // Whether a velocity was ever committed (else every velocity is 0: nothing to compact).
+    moved: bool,
     generation: usize,
     evaluations: usize,
     // The ε-constrained method's ε(0) and current level (both 0 unless its handling is used).
@@ -173,6 +175,7 @@ impl Population {
             bounds: problem.bounds().to_vec(),
             positions: vec![0.0; np * dim],
             velocities: vec![0.0; np * dim],
+            moved: false,
             objectives: vec![f64::INFINITY; np],
             violations: vec![0.0; np],
             constraints: vec![0.0; np * m],
@@ -522,6 +525,7 @@ impl Population {
     /// Copies trial row `i` (point, velocity, values) into current position `i` (PSO).
     pub fn commit_trial(&mut self, i: usize) {
         let d = self.dim;
+        self.moved = true;
         self.velocities[i * d..(i + 1) * d]
             .copy_from_slice(&self.trial_velocity[i * d..(i + 1) * d]);
         self.commit_trial_point(i);
@@ -679,8 +683,11 @@ impl Population {
             row.trial_velocity.fill(0.0);
         })?;
         for i in 0..self.np {
-            self.commit_trial(i);
+            self.commit_trial_point(i);
         }
+        // Zero velocities (the trial velocities above), not yet moved.
+        self.velocities.fill(0.0);
+        self.moved = false;
         self.best_positions.copy_from_slice(&self.positions);
         self.best_objectives.copy_from_slice(&self.objectives);
         self.best_violations.copy_from_slice(&self.violations);
@@ -710,6 +717,10 @@ impl Population {
     /// The members removed are those that removing the worst one at a time would remove (the
     /// worst first, of equals the lowest index first): they are found by one selection
     /// (`select_nth_unstable_by`) and removed in one pass over each buffer.
+    /// The trial rows ([`trial`](Self::trial), [`trial_value`](Self::trial_value)) are scratch
+    /// for the next [`generate_and_evaluate`](Self::generate_and_evaluate): they are cut to `n`
+    /// rows, not compacted, so after a reduction they no longer belong to the members of the
+    /// same index.
     pub fn retain_best(&mut self, n: usize) {
         let n = n.clamp(1, self.np);
         let (d, m, np) = (self.dim, self.m, self.np);
@@ -734,21 +745,32 @@ impl Population {
             let removed = &order[..np - n];
             for (buffer, w) in [
                 (&mut self.positions, d),
-                (&mut self.velocities, d),
                 (&mut self.best_positions, d),
-                (&mut self.trial, d),
-                (&mut self.trial_velocity, d),
                 (&mut self.objectives, 1),
                 (&mut self.violations, 1),
                 (&mut self.best_objectives, 1),
                 (&mut self.best_violations, 1),
-                (&mut self.trial_objective, 1),
-                (&mut self.trial_violation, 1),
                 (&mut self.constraints, m),
                 (&mut self.best_constraints, m),
-                (&mut self.trial_constraints, m),
             ] {
                 compact(buffer, w, np, removed);
+            }
+            if self.moved {
+                compact(&mut self.velocities, d, np, removed);
+            } else {
+                // Never set (DE-type algorithms): all zeros, the same after any compaction.
+                self.velocities.truncate(n * d);
+            }
+            // The trial rows are the next generation's scratch (every generator writes a row
+            // before it is read): shortened, not compacted (two fewer d-wide buffers to shift).
+            for (buffer, w) in [
+                (&mut self.trial, d),
+                (&mut self.trial_velocity, d),
+                (&mut self.trial_objective, 1),
+                (&mut self.trial_violation, 1),
+                (&mut self.trial_constraints, m),
+            ] {
+                buffer.truncate(n * w);
             }
             compact(&mut self.improved, 1, np, removed);
             order.clear();
@@ -902,6 +924,37 @@ mod tests {
                 bits(&expected),
                 "n = {n}"
             );
+        }
+    }
+
+    /// `retain_best` compacts the velocities with the members once a move has set them, and
+    /// leaves them all zero (only shortened) while none was ever committed.
+    #[test]
+    fn retain_best_keeps_velocities_with_their_members() {
+        let problem = Sphere::new(2);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        for moved in [false, true] {
+            let mut pop = Population::new(&problem, 6).unwrap();
+            pop.initialise(&problem, &mut rng, ConstraintHandling::Deb)
+                .unwrap();
+            if moved {
+                pop.trial_velocity = (0..12).map(|k| k as f64 + 1.0).collect();
+                for i in 0..6 {
+                    pop.trial[2 * i..2 * i + 2].copy_from_slice(&pop.positions[2 * i..2 * i + 2]);
+                    pop.commit_trial(i);
+                }
+            }
+            pop.best_objectives
+                .copy_from_slice(&[5.0, 0.0, 4.0, 1.0, 3.0, 2.0]);
+            pop.retain_best(3);
+            // Members 1, 3, 5 are kept, in order.
+            let expected: Vec<f64> = if moved {
+                vec![3.0, 4.0, 7.0, 8.0, 11.0, 12.0]
+            } else {
+                vec![0.0; 6]
+            };
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(pop.velocities()), bits(&expected), "moved {moved}");
         }
     }
 }
