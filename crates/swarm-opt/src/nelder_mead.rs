@@ -353,6 +353,43 @@ impl Trial {
     }
 }
 
+/// Stable insertion sort of `order` by `values[order[..]]` (`total_cmp`), allocation-free.
+fn sort_by_value(order: &mut [usize], values: &[f64]) {
+    // Skip the sorted prefix (after most iterations all but the replaced vertex, the last):
+    // insertion sort leaves it as it is, so the permutation is the same.
+    let mut start = order.len();
+    for (i, w) in order.windows(2).enumerate() {
+        if greater(values[w[0]], values[w[1]]) {
+            start = i + 1;
+            break;
+        }
+    }
+    for i in start..order.len() {
+        // Vertex `order[i]` moves down past every greater one (the swaps of insertion sort, as
+        // one shift).
+        let (x, vx) = (order[i], values[order[i]]);
+        let mut j = i;
+        while j > 0 && greater(values[order[j - 1]], vx) {
+            order[j] = order[j - 1];
+            j -= 1;
+        }
+        order[j] = x;
+    }
+}
+
+/// `a.total_cmp(&b).is_gt()`, by the plain comparisons first (the same answer: they differ
+/// from `total_cmp` only for equal values, ±0 and NaN, which go to `total_cmp`).
+#[inline(always)]
+fn greater(a: f64, b: f64) -> bool {
+    if a > b {
+        true
+    } else if a < b {
+        false
+    } else {
+        a.total_cmp(&b).is_gt()
+    }
+}
+
 /// The barrier value of `x` (+∞ outside the box or when infeasible), its objective and its
 /// violation; counts one evaluation.
 fn barrier<P: Problem + ?Sized>(
@@ -363,10 +400,11 @@ fn barrier<P: Problem + ?Sized>(
     evaluations: &mut usize,
 ) -> Result<(f64, f64, f64), Error> {
     *evaluations += 1;
-    if x.iter()
-        .zip(bounds)
-        .any(|(x, (lo, hi))| !(lo..=hi).contains(&x))
-    {
+    // Every coordinate tested, without an early exit (a loop the compiler can vectorise).
+    let inside = x.iter().zip(bounds).fold(true, |inside, (x, &(lo, hi))| {
+        inside & (lo <= *x && *x <= hi)
+    });
+    if !inside {
         return Ok((f64::INFINITY, f64::INFINITY, f64::INFINITY));
     }
     let (f, v) = evaluate_point(problem, x, g)?;
@@ -432,14 +470,7 @@ impl Simplex {
     /// Stable insertion sort of `order` by value (allocation-free; the same permutation as any
     /// stable sort).
     fn sort(&mut self) {
-        let (order, values) = (&mut self.order, &self.values);
-        for i in 1..order.len() {
-            let mut j = i;
-            while j > 0 && values[order[j - 1]].total_cmp(&values[order[j]]).is_gt() {
-                order.swap(j - 1, j);
-                j -= 1;
-            }
-        }
+        sort_by_value(&mut self.order, &self.values);
     }
 
     /// Whether the (sorted) simplex has collapsed or its values agree: the largest coordinate
@@ -513,14 +544,12 @@ impl Simplex {
             Some(b) => &self.points[b * d..(b + 1) * d],
         };
         let wv = &self.points[w * d..(w + 1) * d];
-        for k in 0..d {
-            let (lo, hi) = self.bounds[k];
+        let (c, bounds) = (&c[..d], &self.bounds[..d]);
+        for (k, x) in out.x[..d].iter_mut().enumerate() {
+            let (lo, hi) = bounds[k];
+            let y = c[k] + t * (wv[k] - c[k]);
             // A frozen variable (equal bounds) stays exactly at its value.
-            out.x[k] = if hi <= lo {
-                lo
-            } else {
-                c[k] + t * (wv[k] - c[k])
-            };
+            *x = if hi <= lo { lo } else { y };
         }
         (out.value, out.objective, out.violation) = barrier(
             problem,
@@ -685,5 +714,51 @@ impl State for Simplex {
     }
     fn is_converged(&self) -> bool {
         self.finished
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// The insertion sort (with its sorted-prefix skip and the plain comparisons first) gives
+    /// the permutation of a stable sort by `total_cmp`: with ties, ±0, infinities and NaN, from
+    /// random orders and from sorted ones with the last entry replaced.
+    #[test]
+    fn sort_by_value_is_a_stable_total_cmp_sort() {
+        let pool = [
+            0.0,
+            -0.0,
+            1.0,
+            1.0,
+            -2.5,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            3.0,
+            1e-300,
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for n in 1..12 {
+            for trial in 0..200 {
+                let values: Vec<f64> = (0..n)
+                    .map(|_| pool[rng.random_range(0..pool.len())])
+                    .collect();
+                let mut order: Vec<usize> = (0..n).collect();
+                if trial % 2 == 0 {
+                    for i in (1..n).rev() {
+                        order.swap(i, rng.random_range(0..=i));
+                    }
+                } else {
+                    order.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+                    order.rotate_left(rng.random_range(0..n));
+                }
+                let mut expected = order.clone();
+                expected.sort_by(|&a, &b| values[a].total_cmp(&values[b]));
+                sort_by_value(&mut order, &values);
+                assert_eq!(order, expected, "n {n}, trial {trial}, values {values:?}");
+            }
+        }
     }
 }
