@@ -531,6 +531,20 @@ impl Population {
         self.commit_trial_point(i);
     }
 
+    /// [`commit_trial`](Self::commit_trial) of every row (a synchronous PSO generation), the
+    /// points and velocities by swapping buffers instead of copying: the trial rows then hold
+    /// the previous positions, scratch for the next generation.
+    pub(crate) fn commit_all_trials(&mut self) {
+        let (d, m, np) = (self.dim, self.m, self.np);
+        core::mem::swap(&mut self.positions, &mut self.trial);
+        core::mem::swap(&mut self.velocities, &mut self.trial_velocity);
+        debug_assert!(self.positions.len() == np * d && self.velocities.len() == np * d);
+        self.moved = true;
+        self.objectives[..np].copy_from_slice(&self.trial_objective[..np]);
+        self.violations[..np].copy_from_slice(&self.trial_violation[..np]);
+        self.constraints[..np * m].copy_from_slice(&self.trial_constraints[..np * m]);
+    }
+
     /// Copies trial row `i` (point and values, not the velocity) into current position `i` (DE).
     pub fn commit_trial_point(&mut self, i: usize) {
         let (d, m) = (self.dim, self.m);

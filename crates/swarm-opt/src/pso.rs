@@ -293,8 +293,8 @@ pub fn generation<P: Problem + ?Sized, R: Rng + ?Sized>(
     pop.generate_and_evaluate(problem, rng, constraints, Rows::All, |row, rng| {
         move_particle_with(row, rng, k, boundary, &mut words);
     })?;
+    pop.commit_all_trials();
     for i in 0..pop.population() {
-        pop.commit_trial(i);
         let improved = pop.update_personal_best(i);
         pop.set_improved(i, improved);
     }
