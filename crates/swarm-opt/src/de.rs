@@ -308,9 +308,9 @@ impl Algorithm for De {
         state.generate_and_evaluate(problem, rng, self.constraints, Rows::All, |row, rng| {
             trial_vector(row, rng, &k, boundary);
         })?;
+        state.commit_all_trial_points();
         for i in 0..state.population() {
-            state.commit_trial_point(i);
-            let improved = state.select_trial(i, false);
+            let improved = state.select_committed(i, false);
             state.set_improved(i, improved);
         }
         state.rescan_global_best();

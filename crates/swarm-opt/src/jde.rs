@@ -286,9 +286,9 @@ impl Algorithm for Jde {
                 trial_vector(row, rng, &k, boundary);
             },
         )?;
+        population.commit_all_trial_points();
         for i in 0..population.population() {
-            population.commit_trial_point(i);
-            let improved = population.select_trial(i, false);
+            let improved = population.select_committed(i, false);
             if improved {
                 f[i] = trial_f[i];
                 cr[i] = trial_cr[i];

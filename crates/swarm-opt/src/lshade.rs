@@ -525,6 +525,8 @@ impl Algorithm for Lshade {
         success_f.clear();
         success_cr.clear();
         success_weight.clear();
+        // The trials become the current points (their values stay readable as trial values).
+        population.commit_all_trial_points();
         for i in 0..np {
             let (ft, vt) = population.trial_value(i);
             let (fp, vp) = (
@@ -551,8 +553,7 @@ impl Algorithm for Lshade {
                     vp - vt
                 });
             }
-            population.commit_trial_point(i);
-            let improved = population.select_trial(i, false);
+            let improved = population.select_committed(i, false);
             population.set_improved(i, improved);
         }
         population.rescan_global_best();

@@ -545,6 +545,46 @@ impl Population {
         self.constraints[..np * m].copy_from_slice(&self.trial_constraints[..np * m]);
     }
 
+    /// [`commit_trial_point`](Self::commit_trial_point) of every row (a DE-type generation), the
+    /// points by swapping buffers: the trial rows then hold the previous positions, so select
+    /// with [`select_committed`](Self::select_committed), not
+    /// [`select_trial`](Self::select_trial).
+    pub(crate) fn commit_all_trial_points(&mut self) {
+        let (m, np) = (self.m, self.np);
+        core::mem::swap(&mut self.positions, &mut self.trial);
+        self.objectives[..np].copy_from_slice(&self.trial_objective[..np]);
+        self.violations[..np].copy_from_slice(&self.trial_violation[..np]);
+        self.constraints[..np * m].copy_from_slice(&self.trial_constraints[..np * m]);
+    }
+
+    /// [`select_trial`](Self::select_trial) after
+    /// [`commit_all_trial_points`](Self::commit_all_trial_points): the same decision and copy,
+    /// from the committed position `i` (the trial's point and values).
+    pub(crate) fn select_committed(&mut self, i: usize, strict: bool) -> bool {
+        let (ft, vt, fb, vb) = (
+            self.objectives[i],
+            self.violations[i],
+            self.best_objectives[i],
+            self.best_violations[i],
+        );
+        let accept = if strict {
+            self.better(ft, vt, fb, vb)
+        } else {
+            !self.better(fb, vb, ft, vt)
+        };
+        if !accept {
+            return false;
+        }
+        let (d, m) = (self.dim, self.m);
+        self.best_positions[i * d..(i + 1) * d]
+            .copy_from_slice(&self.positions[i * d..(i + 1) * d]);
+        self.best_objectives[i] = ft;
+        self.best_violations[i] = vt;
+        self.best_constraints[i * m..(i + 1) * m]
+            .copy_from_slice(&self.constraints[i * m..(i + 1) * m]);
+        true
+    }
+
     /// Copies trial row `i` (point and values, not the velocity) into current position `i` (DE).
     pub fn commit_trial_point(&mut self, i: usize) {
         let (d, m) = (self.dim, self.m);
