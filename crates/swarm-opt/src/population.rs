@@ -341,11 +341,11 @@ impl Population {
         self.improved[i] = improved;
     }
 
-    /// The last trial point of member `i`, from [`generate_and_evaluate`](Self::generate_and_evaluate)
-    /// until the trials are committed. The steps of PSO, DE, jDE and L-SHADE commit every trial
-    /// by swapping buffers, so after them the last trial is the member's
-    /// [`position`](Self::position) and this row is scratch (so it is after
-    /// [`retain_best`](Self::retain_best)).
+    /// The last trial point of member `i`, from
+    /// [`generate_and_evaluate`](Self::generate_and_evaluate) until the trials are committed.
+    /// The steps of PSO, DE, jDE and L-SHADE commit every trial by swapping buffers, so after
+    /// them the last trial is the member's [`position`](Self::position) and this row is scratch
+    /// (as it is after [`retain_best`](Self::retain_best)).
     #[must_use]
     pub fn trial(&self, i: usize) -> &[f64] {
         &self.trial[i * self.dim..(i + 1) * self.dim]
