@@ -27,7 +27,10 @@
 //! Every proposed point counts as an evaluation, including points outside the box (which cost
 //! +∞ without calling the problem). One [`Algorithm::step`] is one simplex iteration (one
 //! reflection and what follows), or the end of a run and the start of the next.
-//! [`State::best_position`] is the anchor: the best restart result.
+//! [`State::best_position`] is the best point the method has evaluated (the lowest barrier
+//! value, the first of equals; the start if no point beats it): the anchor at the end of a run,
+//! the best vertex in the middle of one, so a run stopped by the runner's budget, a target or an
+//! observer reports the best vertex so far rather than the anchor it started from.
 
 use crate::Error;
 use crate::algorithm::Algorithm;
@@ -231,6 +234,7 @@ impl NelderMead {
             reflected: Trial::new(d, m),
             trial: Trial::new(d, m),
             anchor: Trial::new(d, m),
+            best: Trial::new(d, m),
             step: self.initial_step.value(),
             run_budget: 0,
             spent: 0,
@@ -242,6 +246,7 @@ impl NelderMead {
         let a = &mut s.anchor;
         (a.value, a.objective, a.violation) =
             barrier(problem, &s.bounds, &a.x, &mut a.g, &mut s.evaluations)?;
+        s.best.clone_from(&s.anchor);
         s.restart_or_finish(problem, self)?;
         Ok(s)
     }
@@ -437,6 +442,9 @@ pub struct Simplex {
     reflected: Trial,
     trial: Trial,
     anchor: Trial,
+    /// The best point evaluated so far (lowest barrier value, the first of equals): what
+    /// [`State`] reports.
+    best: Trial,
     step: f64,
     run_budget: usize,
     spent: usize,
@@ -522,6 +530,14 @@ impl Simplex {
         self.values[v] = t.value;
         self.objectives[v] = t.objective;
         self.violations[v] = t.violation;
+        if t.value < self.best.value {
+            let b = &mut self.best;
+            b.x.copy_from_slice(&t.x);
+            b.g.copy_from_slice(&t.g);
+            b.value = t.value;
+            b.objective = t.objective;
+            b.violation = t.violation;
+        }
     }
 
     /// Evaluates `centroid + t (vertex w − centroid)` (or, for a shrink, around vertex `base`)
@@ -695,16 +711,16 @@ impl State for Simplex {
         self.evaluations
     }
     fn best_position(&self) -> &[f64] {
-        &self.anchor.x
+        &self.best.x
     }
     fn best_objective(&self) -> f64 {
-        self.anchor.objective
+        self.best.objective
     }
     fn best_violation(&self) -> f64 {
-        self.anchor.violation
+        self.best.violation
     }
     fn best_constraints(&self) -> &[f64] {
-        &self.anchor.g
+        &self.best.g
     }
     fn mean_objective(&self) -> f64 {
         self.values.iter().sum::<f64>() / self.values.len() as f64

@@ -98,6 +98,52 @@ fn the_runner_stops_on_convergence_and_polishes_other_runs() {
 }
 
 #[test]
+fn a_run_stopped_mid_run_reports_its_best_vertex_not_the_start() {
+    // Rosenbrock-10 with the method's own budget at 5 000: the first run has not ended after
+    // 500–2 000 evaluations, so the anchor is still the start. The report must be the best point
+    // evaluated so far: better than the start, consistent with its objective, and never worse
+    // with a larger runner budget (the same trajectory, stopped later).
+    let p = Rosenbrock::new(10);
+    let nm = NelderMead::default().with_max_evaluations(5000).unwrap();
+    let start_cost = p.objective(&[0.0; 10]);
+    let mut last = f64::INFINITY;
+    for budget in [500, 1000, 2000] {
+        let mut s = nm.init_at(&p, &[0.0; 10]).unwrap();
+        while s.evaluations() < budget && !s.is_converged() {
+            nm.step_simplex(&p, &mut s).unwrap();
+            assert!(
+                s.best_objective()
+                    <= s.vertex_values()
+                        .iter()
+                        .copied()
+                        .fold(f64::INFINITY, f64::min)
+            );
+        }
+        let f = s.best_objective();
+        assert_eq!(p.objective(s.best_position()).to_bits(), f.to_bits());
+        assert!(
+            f < start_cost,
+            "budget {budget}: {f} against the start's {start_cost}"
+        );
+        assert!(f <= last, "budget {budget}: {f} after {last}");
+        last = f;
+    }
+    // Through the runner (a seeded start drawn in the box), stopped by its evaluation budget:
+    // the reports improve with the budget (all three were the start's cost while the anchor
+    // was reported).
+    let reports = [500, 1000, 2000].map(|budget| {
+        Runner::new(Rosenbrock::new(10), nm)
+            .seed(3)
+            .unlimited_generations()
+            .max_evaluations(budget)
+            .run()
+            .unwrap()
+            .objective
+    });
+    assert!(reports.windows(2).all(|w| w[1] < w[0]), "{reports:?}");
+}
+
+#[test]
 fn bad_input_is_a_structured_error() {
     let nm = NelderMead::default();
     assert!(matches!(
