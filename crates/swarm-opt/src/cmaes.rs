@@ -519,7 +519,8 @@ pub struct CmaState {
     /// sampling's `y = B D z` as a sum of columns, each a contiguous axpy.
     bd_t: Vec<f64>,
     work: Vec<f64>,
-    /// Standard normal samples, λ × n.
+    /// Standard normal samples, λ × n; after the update, the rank-μ coefficient rows
+    /// `c_μ w° y_k` of the ranked samples (see `update`).
     z: Vec<f64>,
     /// `B D z`, λ × n.
     y: Vec<f64>,
@@ -676,11 +677,9 @@ impl CmaState {
             let z = &self.z[k * n..(k + 1) * n];
             let y = &mut self.y[k * n..(k + 1) * n];
             // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`),
-            // one column of B D at a time.
+            // up to eight columns of B D per pass over y.
             y.fill(-0.0);
-            for (&zj, column) in z.iter().zip(self.bd_t.chunks_exact(n)) {
-                axpy(y, zj, column);
-            }
+            axpy_columns(y, z, &self.bd_t);
             for j in 0..n {
                 let v = self.mean[j] + self.sigma * self.y[k * n + j];
                 self.xs[k * n + j] = self.phenotype(j, v);
@@ -761,21 +760,14 @@ impl CmaState {
         for j in 0..n {
             self.p_c[j] = (1.0 - p.c_c) * self.p_c[j] + if h_sigma { cc * self.yw[j] } else { 0.0 };
         }
-        // (47), upper triangle, then mirrored.
-        let delta = if h_sigma { 0.0 } else { p.c_c * (2.0 - p.c_c) };
-        let keep = 1.0 + p.c1 * delta - p.c1 - p.c_mu * p.weight_sum;
-        for i in 0..n {
-            for j in i..n {
-                self.cov[i * n + j] = keep * self.cov[i * n + j] + p.c1 * self.p_c[i] * self.p_c[j];
-            }
-        }
+        // (46): the rank-μ coefficients c_μ w°_i y_{i:λ}, written over z_{i:λ} (z is not
+        // needed again before the next sample).
         for r in 0..p.lambda {
             let w = self.weights[r];
             if w == 0.0 {
                 continue;
             }
             let k = self.order[r];
-            // (46)
             let w_circ = if w >= 0.0 {
                 w
             } else {
@@ -783,10 +775,39 @@ impl CmaState {
                 w * n as f64 / z2.max(f64::MIN_POSITIVE)
             };
             let a = p.c_mu * w_circ;
-            let y = &self.y[k * n..(k + 1) * n];
-            for i in 0..n {
-                axpy(&mut self.cov[i * n + i..(i + 1) * n], a * y[i], &y[i..]);
+            let (u, y) = (&mut self.z[k * n..(k + 1) * n], &self.y[k * n..(k + 1) * n]);
+            for (uj, &yj) in u.iter_mut().zip(y) {
+                *uj = a * yj;
             }
+        }
+        // (47), upper triangle row by row, then mirrored: C_ij ← keep C_ij + c_1 p_ci p_cj,
+        // then + (c_μ w°_r y_ri) y_rj for the ranks r in order, up to eight ranks per pass over
+        // the row.
+        let delta = if h_sigma { 0.0 } else { p.c_c * (2.0 - p.c_c) };
+        let keep = 1.0 + p.c1 * delta - p.c1 - p.c_mu * p.weight_sum;
+        for i in 0..n {
+            let row = &mut self.cov[i * n + i..(i + 1) * n];
+            let c1_pi = p.c1 * self.p_c[i];
+            for (c, &pj) in row.iter_mut().zip(&self.p_c[i..]) {
+                *c = keep * *c + c1_pi * pj;
+            }
+            let mut a = [0.0; 8];
+            let mut x: [&[f64]; 8] = [&[]; 8];
+            let mut terms = 0;
+            for r in 0..p.lambda {
+                if self.weights[r] == 0.0 {
+                    continue;
+                }
+                let k = self.order[r];
+                a[terms] = self.z[k * n + i];
+                x[terms] = &self.y[k * n + i..(k + 1) * n];
+                terms += 1;
+                if terms == 8 {
+                    axpy_k::<8>(row, a, x);
+                    terms = 0;
+                }
+            }
+            axpy_terms(row, &a[..terms], &x[..terms]);
         }
         for i in 0..n {
             for j in 0..i {
@@ -1002,12 +1023,90 @@ fn range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     })
 }
 
-/// `y_i += x_i · a` (in that order of operands: the products are those of the loops this
-/// replaces), over `min(len)` elements; separate borrows, so the loop vectorises.
+/// `y_i ← (…((y_i + x_0[i] a_0) + x_1[i] a_1) + …) + x_{K−1}[i] a_{K−1}` for every `i <
+/// y.len()` (each `x_t` at least as long as `y`): the bits of `K` successive axpy passes
+/// `y += a_t x_t`, the terms of each element added in the same order, but `y` is loaded and
+/// stored once instead of `K` times. The loop over `i` has no reduction, so it vectorises
+/// (SSE2: two lanes) without reordering any sum.
 #[inline]
-fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += xi * a;
+fn axpy_k<const K: usize>(y: &mut [f64], a: [f64; K], x: [&[f64]; K]) {
+    let len = y.len();
+    let x = x.map(|x| &x[..len]);
+    for (i, yi) in y.iter_mut().enumerate() {
+        let mut acc = *yi;
+        for t in 0..K {
+            acc += x[t][i] * a[t];
+        }
+        *yi = acc;
+    }
+}
+
+/// `y += Σ_t a_t x_t` over the pairs (`a[t]`, `x[t]`) in order, by [`axpy_k`] passes of
+/// eight, four, two and one terms (the same bits as one pass per term).
+#[inline]
+fn axpy_terms(y: &mut [f64], a: &[f64], x: &[&[f64]]) {
+    let mut t = 0;
+    let k = a.len().min(x.len());
+    while k - t >= 8 {
+        axpy_k::<8>(y, to_array(&a[t..]), to_array(&x[t..]));
+        t += 8;
+    }
+    if k - t >= 4 {
+        axpy_k::<4>(y, to_array(&a[t..]), to_array(&x[t..]));
+        t += 4;
+    }
+    if k - t >= 2 {
+        axpy_k::<2>(y, to_array(&a[t..]), to_array(&x[t..]));
+        t += 2;
+    }
+    if k - t == 1 {
+        axpy_k::<1>(y, [a[t]], [x[t]]);
+    }
+}
+
+/// `y += Σ_j a_j col_j`, with column `j` stored contiguously at `cols[j n..(j + 1) n]`, `n =
+/// y.len()`, summed over `j` in order (as [`axpy_terms`]).
+#[inline]
+fn axpy_columns(y: &mut [f64], a: &[f64], cols: &[f64]) {
+    let n = y.len();
+    let mut j = 0;
+    let k = a.len();
+    while k - j >= 8 {
+        axpy_k::<8>(
+            y,
+            to_array(&a[j..]),
+            core::array::from_fn(|t| &cols[(j + t) * n..]),
+        );
+        j += 8;
+    }
+    if k - j >= 4 {
+        axpy_k::<4>(
+            y,
+            to_array(&a[j..]),
+            core::array::from_fn(|t| &cols[(j + t) * n..]),
+        );
+        j += 4;
+    }
+    if k - j >= 2 {
+        axpy_k::<2>(
+            y,
+            to_array(&a[j..]),
+            core::array::from_fn(|t| &cols[(j + t) * n..]),
+        );
+        j += 2;
+    }
+    if k - j == 1 {
+        axpy_k::<1>(y, [a[j]], [&cols[j * n..]]);
+    }
+}
+
+/// The first `K` elements of `s` (at least `K` long) as an array (one bounds check, one
+/// block copy).
+#[inline]
+fn to_array<T: Copy, const K: usize>(s: &[T]) -> [T; K] {
+    match <[T; K]>::try_from(&s[..K]) {
+        Ok(a) => a,
+        Err(_) => unreachable!("a slice of length K"),
     }
 }
 
@@ -1193,6 +1292,7 @@ pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f
 }
 
 /// `tred2`: `v = Q`, `d` the diagonal and `e[1..]` the sub-diagonal of `Qᵀ A Q`.
+#[inline(never)]
 fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     // Transposed storage (see `symmetric_eigen`).
     let at = |i: usize, j: usize| j * n + i;
@@ -1293,6 +1393,7 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
 
 /// `tql2`: the eigenvalues of the tridiagonal matrix (`d`, `e[1..]`) into `d`, the
 /// transformations accumulated into `v`'s columns.
+#[inline(never)]
 fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     /// At most this many QL iterations per eigenvalue (about 1.5 are typical); a guard only.
     const MAX_ITERATIONS: usize = 60;
