@@ -644,17 +644,7 @@ impl CmaState {
     /// Coordinate `j` of genotype value `v` in the problem's units.
     #[inline]
     fn phenotype(&self, j: usize, v: f64) -> f64 {
-        let half = 0.5 * self.width[j];
-        let (lo, hi) = (self.centre[j] - half, self.centre[j] + half);
-        let x = self.centre[j] + self.width[j] * transform(v);
-        // `clamp(lo, hi)` (lo ≤ hi always) without its assertion.
-        if x < lo {
-            lo
-        } else if x > hi {
-            hi
-        } else {
-            x
-        }
+        phenotype(self.centre[j], self.width[j], v)
     }
 
     fn offer_best(&mut self, k: usize, f: f64, v: f64) {
@@ -680,9 +670,16 @@ impl CmaState {
             // up to eight columns of B D per pass over y.
             y.fill(-0.0);
             axpy_columns(y, z, &self.bd_t);
-            for j in 0..n {
-                let v = self.mean[j] + self.sigma * self.y[k * n + j];
-                self.xs[k * n + j] = self.phenotype(j, v);
+            let xs = &mut self.xs[k * n..(k + 1) * n];
+            let sigma = self.sigma;
+            for ((((x, &m), &yj), &c), &w) in xs
+                .iter_mut()
+                .zip(&self.mean)
+                .zip(&*y)
+                .zip(&self.centre)
+                .zip(&self.width)
+            {
+                *x = phenotype(c, w, m + sigma * yj);
             }
         }
     }
@@ -1209,6 +1206,23 @@ pub(crate) fn fill_standard_normal<R: Rng + ?Sized>(rng: &mut R, out: &mut [f64]
     }
 }
 
+/// Genotype value `v` of a variable with box centre `centre` and width `width` in the problem's
+/// units: `centre + width · T(v)`, kept in the box against rounding.
+#[inline]
+fn phenotype(centre: f64, width: f64, v: f64) -> f64 {
+    let half = 0.5 * width;
+    let (lo, hi) = (centre - half, centre + half);
+    let x = centre + width * transform(v);
+    // `clamp(lo, hi)` (lo ≤ hi always) without its assertion.
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
 /// pycma's `BoundTransform` on `[−0.5, 0.5]` with margin [`BOUND_MARGIN`]: the identity inside
 /// `[−0.5 + a, 0.5 − a]`, quadratic to each bound (reached with slope 0 at `∓(0.5 + a)`),
 /// mirrored beyond `±(0.5 + a)` and periodic with period `2 (1 + 2a)`.
@@ -1417,7 +1431,7 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
                 // The shift.
                 let mut g = d[l];
                 let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = p.hypot(1.0);
+                let mut r = pythag(p, 1.0);
                 if p < 0.0 {
                     r = -r;
                 }
@@ -1440,7 +1454,7 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
                     s2 = s;
                     g = c * e[i];
                     h = c * p;
-                    r = p.hypot(e[i]);
+                    r = pythag(p, e[i]);
                     e[i + 1] = s * r;
                     s = e[i] / r;
                     c = p / r;
@@ -1466,6 +1480,20 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
         }
         d[l] += f;
         e[l] = 0.0;
+    }
+}
+
+/// `√(a² + b²)` as [`f64::hypot`], without its cost (a libm call of about 65 instructions here,
+/// more than the rest of a QL rotation's scalar work): the plain formula, within about one ulp,
+/// unless the sum of squares overflows or falls below the normal range, where `hypot`'s scaling
+/// is needed (never for a covariance matrix in normalised coordinates; kept for any input).
+#[inline]
+fn pythag(a: f64, b: f64) -> f64 {
+    let s = a * a + b * b;
+    if s.is_finite() && s >= f64::MIN_POSITIVE {
+        s.sqrt()
+    } else {
+        a.hypot(b)
     }
 }
 
@@ -1537,6 +1565,109 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Eigenvalues of a symmetric matrix by cyclic Jacobi rotations (an independent method,
+    /// for the check below), ascending.
+    fn jacobi_eigenvalues(n: usize, m: &[f64]) -> Vec<f64> {
+        let mut a = m.to_vec();
+        for _sweep in 0..100 {
+            let off: f64 = (0..n)
+                .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+                .map(|(i, j)| a[i * n + j] * a[i * n + j])
+                .sum();
+            if off < 1e-40 {
+                break;
+            }
+            for p in 0..n {
+                for q in p + 1..n {
+                    let apq = a[p * n + q];
+                    if apq == 0.0 {
+                        continue;
+                    }
+                    let theta = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
+                    let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                    let t = if theta == 0.0 { 1.0 } else { t };
+                    let c = 1.0 / (t * t + 1.0).sqrt();
+                    let s = t * c;
+                    for k in 0..n {
+                        let (akp, akq) = (a[k * n + p], a[k * n + q]);
+                        a[k * n + p] = c * akp - s * akq;
+                        a[k * n + q] = s * akp + c * akq;
+                    }
+                    for k in 0..n {
+                        let (apk, aqk) = (a[p * n + k], a[q * n + k]);
+                        a[p * n + k] = c * apk - s * aqk;
+                        a[q * n + k] = s * apk + c * aqk;
+                    }
+                }
+            }
+        }
+        let mut d: Vec<f64> = (0..n).map(|i| a[i * n + i]).collect();
+        d.sort_by(f64::total_cmp);
+        d
+    }
+
+    /// tred2 + tql2 against Jacobi on random SPD matrices `A Aᵀ + εI` (eigenvalues to 1e-13 of
+    /// the largest), with the reconstruction `B diag(d) Bᵀ = C` and `Bᵀ B = I` to 1e-13.
+    #[test]
+    fn eigen_matches_jacobi_on_random_spd_matrices() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        for n in [2, 5, 10, 30] {
+            for _ in 0..5 {
+                let mut a = vec![0.0; n * n];
+                fill_standard_normal(&mut rng, &mut a);
+                let mut c = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in 0..n {
+                        c[i * n + j] = (0..n).map(|k| a[i * n + k] * a[j * n + k]).sum::<f64>()
+                            + if i == j { 1e-3 } else { 0.0 };
+                    }
+                }
+                // exactly symmetric, as the covariance update leaves C
+                for i in 0..n {
+                    for j in 0..i {
+                        c[i * n + j] = c[j * n + i];
+                    }
+                }
+                let mut v = c.clone();
+                let (mut d, mut e) = (vec![0.0; n], vec![0.0; n]);
+                symmetric_eigen(n, &mut v, &mut d, &mut e);
+                let mut sorted = d.clone();
+                sorted.sort_by(f64::total_cmp);
+                let reference = jacobi_eigenvalues(n, &c);
+                let max = reference[n - 1];
+                for (x, r) in sorted.iter().zip(&reference) {
+                    assert!((x - r).abs() <= 1e-13 * max, "n {n}: {x} vs {r}");
+                }
+                for i in 0..n {
+                    for j in 0..n {
+                        let r: f64 = (0..n).map(|k| v[i * n + k] * d[k] * v[j * n + k]).sum();
+                        assert!((r - c[i * n + j]).abs() <= 1e-13 * max, "n {n} ({i}, {j})");
+                        let o: f64 = (0..n).map(|k| v[k * n + i] * v[k * n + j]).sum();
+                        assert_relative_eq!(o, if i == j { 1.0 } else { 0.0 }, epsilon = 1e-13);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pythag_is_hypot_within_an_ulp_and_safe_at_the_extremes() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..10_000 {
+            let a = (rng.random::<f64>() - 0.5) * 10f64.powi(rng.random_range(-8..8));
+            let b = (rng.random::<f64>() - 0.5) * 10f64.powi(rng.random_range(-8..8));
+            let (p, h) = (pythag(a, b), a.hypot(b));
+            assert!(
+                (p - h).abs() <= 2.0 * f64::EPSILON * h,
+                "{a} {b}: {p} vs {h}"
+            );
+        }
+        // overflow and underflow of the squares fall back to hypot's scaling
+        for (a, b) in [(1e200, 3e200), (-1e-200, 4e-200), (0.0, 0.0), (5e-324, 0.0)] {
+            assert_eq!(pythag(a, b).to_bits(), a.hypot(b).to_bits(), "{a} {b}");
         }
     }
 
