@@ -515,9 +515,11 @@ pub struct CmaState {
     d: Vec<f64>,
     /// The standard normal sampler's tables.
     ziggurat: Ziggurat,
-    /// `(B D)ᵀ`, row-major (row j is column j of `B D`), refreshed with `B` and `D`: the
-    /// sampling's `y = B D z` as a sum of columns, each a contiguous axpy.
-    bd_t: Vec<f64>,
+    /// `B D` in panels of [`PANEL`] rows (the last padded with zero rows), each panel stored
+    /// column by column: element `(i, j)` at `(i / P) P n + P j + i mod P`, `P = PANEL`;
+    /// refreshed with `B` and `D`. The sampling's `y = B D z` runs down a panel's columns with
+    /// its row sums in registers.
+    bd_panels: Vec<f64>,
     work: Vec<f64>,
     /// Standard normal samples, λ × n; after the update, the rank-μ coefficient rows
     /// `c_μ w° y_k` of the ranked samples (see `update`).
@@ -575,7 +577,7 @@ impl CmaState {
             p_c: vec![0.0; n],
             cov: vec![0.0; n * n],
             b: vec![0.0; n * n],
-            bd_t: vec![0.0; n * n],
+            bd_panels: vec![0.0; n.div_ceil(PANEL) * PANEL * n],
             ziggurat: Ziggurat::new(),
             d: vec![1.0; n],
             work: vec![0.0; (n * n).max(2 * n)],
@@ -666,10 +668,8 @@ impl CmaState {
         for k in 0..lambda {
             let z = &self.z[k * n..(k + 1) * n];
             let y = &mut self.y[k * n..(k + 1) * n];
-            // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`),
-            // up to eight columns of B D per pass over y.
-            y.fill(-0.0);
-            axpy_columns(y, z, &self.bd_t);
+            // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`).
+            panel_matvec(y, z, &self.bd_panels);
             let xs = &mut self.xs[k * n..(k + 1) * n];
             let sigma = self.sigma;
             for ((((x, &m), &yj), &c), &w) in xs
@@ -831,12 +831,19 @@ impl CmaState {
         self.refresh_bd();
     }
 
-    /// `bd_t = (B D)ᵀ` from `B` and `D`.
+    /// `bd_panels = B D` from `B` and `D`.
     fn refresh_bd(&mut self) {
         let n = self.n;
-        for (j, column) in self.bd_t.chunks_exact_mut(n).enumerate() {
-            for (i, c) in column.iter_mut().enumerate() {
-                *c = self.b[i * n + j] * self.d[j];
+        for (g, panel) in self.bd_panels.chunks_exact_mut(PANEL * n).enumerate() {
+            for (j, column) in panel.chunks_exact_mut(PANEL).enumerate() {
+                for (t, c) in column.iter_mut().enumerate() {
+                    let i = g * PANEL + t;
+                    *c = if i < n {
+                        self.b[i * n + j] * self.d[j]
+                    } else {
+                        0.0
+                    };
+                }
             }
         }
     }
@@ -1038,6 +1045,31 @@ fn axpy_k<const K: usize>(y: &mut [f64], a: [f64; K], x: [&[f64]; K]) {
     }
 }
 
+/// Rows per panel of [`CmaState`]'s `B D`: sixteen row sums in eight SSE2 registers, which
+/// leaves room for the column and the broadcast `z_j` (16 registers); at n = 30 it pads two
+/// zero rows, as eight would (at n = 10, six: the sampling is a small part of a generation
+/// there). The whole sampling step at n = 30 (`examples/overhead_profile.rs`): 5 300
+/// instructions per sample with 8 rows, 4 900 with 16.
+const PANEL: usize = 16;
+
+/// `y = M z` for `M` stored in panels of [`PANEL`] rows as `CmaState::bd_panels`, `n =
+/// y.len()`: each `y_i` summed over `j` in order from −0.0 (the bits of `Iterator::sum` of
+/// `M_ij z_j`), a panel of rows at a time with the sums in registers, so that `M` is read once and
+/// `y` written once.
+#[inline]
+fn panel_matvec(y: &mut [f64], z: &[f64], panels: &[f64]) {
+    let n = y.len();
+    for (panel, rows) in panels.chunks_exact(PANEL * n).zip(y.chunks_mut(PANEL)) {
+        let mut acc = [-0.0; PANEL];
+        for (column, &zj) in panel.chunks_exact(PANEL).zip(z) {
+            for t in 0..PANEL {
+                acc[t] += column[t] * zj;
+            }
+        }
+        rows.copy_from_slice(&acc[..rows.len()]);
+    }
+}
+
 /// `y += Σ_t a_t x_t` over the pairs (`a[t]`, `x[t]`) in order, by [`axpy_k`] passes of
 /// eight, four, two and one terms (the same bits as one pass per term).
 #[inline]
@@ -1058,42 +1090,6 @@ fn axpy_terms(y: &mut [f64], a: &[f64], x: &[&[f64]]) {
     }
     if k - t == 1 {
         axpy_k::<1>(y, [a[t]], [x[t]]);
-    }
-}
-
-/// `y += Σ_j a_j col_j`, with column `j` stored contiguously at `cols[j n..(j + 1) n]`, `n =
-/// y.len()`, summed over `j` in order (as [`axpy_terms`]).
-#[inline]
-fn axpy_columns(y: &mut [f64], a: &[f64], cols: &[f64]) {
-    let n = y.len();
-    let mut j = 0;
-    let k = a.len();
-    while k - j >= 8 {
-        axpy_k::<8>(
-            y,
-            to_array(&a[j..]),
-            core::array::from_fn(|t| &cols[(j + t) * n..]),
-        );
-        j += 8;
-    }
-    if k - j >= 4 {
-        axpy_k::<4>(
-            y,
-            to_array(&a[j..]),
-            core::array::from_fn(|t| &cols[(j + t) * n..]),
-        );
-        j += 4;
-    }
-    if k - j >= 2 {
-        axpy_k::<2>(
-            y,
-            to_array(&a[j..]),
-            core::array::from_fn(|t| &cols[(j + t) * n..]),
-        );
-        j += 2;
-    }
-    if k - j == 1 {
-        axpy_k::<1>(y, [a[j]], [&cols[j * n..]]);
     }
 }
 
