@@ -524,7 +524,8 @@ pub struct CmaState {
     /// Standard normal samples, λ × n; after the update, the rank-μ coefficient rows
     /// `c_μ w° y_k` of the ranked samples (see `update`).
     z: Vec<f64>,
-    /// `B D z`, λ × n.
+    /// `B D z`, λ × n, and [`BLOCK`] elements of padding (read, never used, by the last
+    /// sample's blocks in the covariance update).
     y: Vec<f64>,
     /// The samples in the problem's coordinates, λ × n.
     xs: Vec<f64>,
@@ -582,7 +583,7 @@ impl CmaState {
             d: vec![1.0; n],
             work: vec![0.0; (n * n).max(2 * n)],
             z: vec![0.0; lambda * n],
-            y: vec![0.0; lambda * n],
+            y: vec![0.0; lambda * n + BLOCK],
             xs: vec![0.0; lambda * n],
             fs: vec![0.0; lambda],
             gs: vec![0.0; lambda * m],
@@ -778,33 +779,33 @@ impl CmaState {
             }
         }
         // (47), upper triangle row by row, then mirrored: C_ij ← keep C_ij + c_1 p_ci p_cj,
-        // then + (c_μ w°_r y_ri) y_rj for the ranks r in order, up to eight ranks per pass over
-        // the row.
+        // then + (c_μ w°_r y_ri) y_rj for the ranks r in order, in blocks of up to 16 columns
+        // whose sums stay in registers over all ranks (`RankMu::block`).
         let delta = if h_sigma { 0.0 } else { p.c_c * (2.0 - p.c_c) };
         let keep = 1.0 + p.c1 * delta - p.c1 - p.c_mu * p.weight_sum;
+        let lambda = p.lambda;
+        let ranks = RankMu {
+            n,
+            weights: &self.weights[..lambda],
+            order: &self.order[..lambda],
+            u: &self.z,
+            y: &self.y,
+            keep,
+        };
         for i in 0..n {
-            let row = &mut self.cov[i * n + i..(i + 1) * n];
             let c1_pi = p.c1 * self.p_c[i];
-            for (c, &pj) in row.iter_mut().zip(&self.p_c[i..]) {
-                *c = keep * *c + c1_pi * pj;
+            let row = &mut self.cov[i * n + i..(i + 1) * n];
+            let mut j = 0;
+            while j < row.len() {
+                // The narrowest block that covers the rest (of at most 16 columns).
+                j += match row.len() - j {
+                    1 => ranks.block::<1>(row, &self.p_c, i, j, c1_pi),
+                    2 => ranks.block::<2>(row, &self.p_c, i, j, c1_pi),
+                    3 | 4 => ranks.block::<4>(row, &self.p_c, i, j, c1_pi),
+                    5..=8 => ranks.block::<8>(row, &self.p_c, i, j, c1_pi),
+                    _ => ranks.block::<BLOCK>(row, &self.p_c, i, j, c1_pi),
+                };
             }
-            let mut a = [0.0; 8];
-            let mut x: [&[f64]; 8] = [&[]; 8];
-            let mut terms = 0;
-            for r in 0..p.lambda {
-                if self.weights[r] == 0.0 {
-                    continue;
-                }
-                let k = self.order[r];
-                a[terms] = self.z[k * n + i];
-                x[terms] = &self.y[k * n + i..(k + 1) * n];
-                terms += 1;
-                if terms == 8 {
-                    axpy_k::<8>(row, a, x);
-                    terms = 0;
-                }
-            }
-            axpy_terms(row, &a[..terms], &x[..terms]);
         }
         for i in 0..n {
             for j in 0..i {
@@ -905,7 +906,7 @@ impl CmaState {
             // The only allocation after `init`: once per restart to a new largest λ.
             self.weights.resize(lambda, 0.0);
             self.z.resize(lambda * n, 0.0);
-            self.y.resize(lambda * n, 0.0);
+            self.y.resize(lambda * n + BLOCK, 0.0);
             self.xs.resize(lambda * n, 0.0);
             self.fs.resize(lambda, 0.0);
             self.gs.resize(lambda * m, 0.0);
@@ -1020,29 +1021,67 @@ fn deb_order(fa: f64, va: f64, fb: f64, vb: f64) -> Ordering {
     }
 }
 
+/// The operands of the covariance update (47), for [`RankMu::block`].
+struct RankMu<'a> {
+    n: usize,
+    /// The weights by rank (zero: the rank is skipped).
+    weights: &'a [f64],
+    /// The sample of each rank.
+    order: &'a [usize],
+    /// The rank-μ coefficient rows `c_μ w° y_k`, by sample.
+    u: &'a [f64],
+    /// The samples `y_k`, by sample.
+    y: &'a [f64],
+    keep: f64,
+}
+
+impl RankMu<'_> {
+    /// Columns `i + j .. i + j + w`, `w = min(W, n − i − j)` (returned), of row `i` of the upper
+    /// triangle (`row` is `C[i][i..]`): `keep C_ij + c_1 p_ci p_cj`, then `+ y_rj (c_μ w°_r
+    /// y_ri)` for the ranks in order, the sums in registers (the bits of one pass per term: the
+    /// same products, added in the same order). All `W ≤` [`BLOCK`] lanes are computed, those
+    /// beyond `w` from the next values in `y` (the next sample, or the padding) and dropped.
+    #[inline]
+    fn block<const W: usize>(
+        &self,
+        row: &mut [f64],
+        p_c: &[f64],
+        i: usize,
+        j: usize,
+        c1_pi: f64,
+    ) -> usize {
+        let n = self.n;
+        let w = (row.len() - j).min(W);
+        let (mut acc, mut pc) = ([0.0; W], [0.0; W]);
+        acc[..w].copy_from_slice(&row[j..j + w]);
+        pc[..w].copy_from_slice(&p_c[i + j..i + j + w]);
+        for t in 0..W {
+            acc[t] = self.keep * acc[t] + c1_pi * pc[t];
+        }
+        for (&weight, &k) in self.weights.iter().zip(self.order) {
+            if weight == 0.0 {
+                continue;
+            }
+            let ui = self.u[k * n + i];
+            let yk: [f64; W] = to_array(&self.y[k * n + i + j..]);
+            for t in 0..W {
+                acc[t] += yk[t] * ui;
+            }
+        }
+        row[j..j + w].copy_from_slice(&acc[..w]);
+        w
+    }
+}
+
+/// Columns per block of the covariance update ([`RankMu::block`]): sixteen sums in eight
+/// SSE2 registers.
+const BLOCK: usize = 16;
+
 /// `(min, max)` of finite-or-not values.
 fn range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
         (lo.min(v), hi.max(v))
     })
-}
-
-/// `y_i ← (…((y_i + x_0[i] a_0) + x_1[i] a_1) + …) + x_{K−1}[i] a_{K−1}` for every `i <
-/// y.len()` (each `x_t` at least as long as `y`): the bits of `K` successive axpy passes
-/// `y += a_t x_t`, the terms of each element added in the same order, but `y` is loaded and
-/// stored once instead of `K` times. The loop over `i` has no reduction, so it vectorises
-/// (SSE2: two lanes) without reordering any sum.
-#[inline]
-fn axpy_k<const K: usize>(y: &mut [f64], a: [f64; K], x: [&[f64]; K]) {
-    let len = y.len();
-    let x = x.map(|x| &x[..len]);
-    for (i, yi) in y.iter_mut().enumerate() {
-        let mut acc = *yi;
-        for t in 0..K {
-            acc += x[t][i] * a[t];
-        }
-        *yi = acc;
-    }
 }
 
 /// Rows per panel of [`CmaState`]'s `B D`: sixteen row sums in eight SSE2 registers, which
@@ -1067,29 +1106,6 @@ fn panel_matvec(y: &mut [f64], z: &[f64], panels: &[f64]) {
             }
         }
         rows.copy_from_slice(&acc[..rows.len()]);
-    }
-}
-
-/// `y += Σ_t a_t x_t` over the pairs (`a[t]`, `x[t]`) in order, by [`axpy_k`] passes of
-/// eight, four, two and one terms (the same bits as one pass per term).
-#[inline]
-fn axpy_terms(y: &mut [f64], a: &[f64], x: &[&[f64]]) {
-    let mut t = 0;
-    let k = a.len().min(x.len());
-    while k - t >= 8 {
-        axpy_k::<8>(y, to_array(&a[t..]), to_array(&x[t..]));
-        t += 8;
-    }
-    if k - t >= 4 {
-        axpy_k::<4>(y, to_array(&a[t..]), to_array(&x[t..]));
-        t += 4;
-    }
-    if k - t >= 2 {
-        axpy_k::<2>(y, to_array(&a[t..]), to_array(&x[t..]));
-        t += 2;
-    }
-    if k - t == 1 {
-        axpy_k::<1>(y, [a[t]], [x[t]]);
     }
 }
 
