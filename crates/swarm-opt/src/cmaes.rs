@@ -1303,7 +1303,8 @@ pub(crate) fn untransform(u: f64) -> f64 {
 /// (and the QL rotations vectorise); the result is transposed back at the end. The input is
 /// read from its upper triangle (the lower one of the transpose): `v` must be exactly
 /// symmetric, as the covariance matrix is. The arithmetic, element by element and in order, is
-/// the procedures' own.
+/// the procedures' own, except that `tql2`'s `√(p² + e²)` is computed plainly where that cannot
+/// over- or underflow ([`pythag`]) rather than by libm's `hypot`.
 pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     if n == 0 {
         return;
