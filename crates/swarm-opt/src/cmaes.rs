@@ -515,13 +515,17 @@ pub struct CmaState {
     d: Vec<f64>,
     /// The standard normal sampler's tables.
     ziggurat: Ziggurat,
-    /// `(B D)ᵀ`, row-major (row j is column j of `B D`), refreshed with `B` and `D`: the
-    /// sampling's `y = B D z` as a sum of columns, each a contiguous axpy.
-    bd_t: Vec<f64>,
+    /// `B D` in panels of [`PANEL`] rows (the last padded with zero rows), each panel stored
+    /// column by column: element `(i, j)` at `(i / P) P n + P j + i mod P`, `P = PANEL`;
+    /// refreshed with `B` and `D`. The sampling's `y = B D z` runs down a panel's columns with
+    /// its row sums in registers.
+    bd_panels: Vec<f64>,
     work: Vec<f64>,
-    /// Standard normal samples, λ × n.
+    /// Standard normal samples, λ × n; after the update, the rank-μ coefficient rows
+    /// `c_μ w° y_k` of the ranked samples (see `update`).
     z: Vec<f64>,
-    /// `B D z`, λ × n.
+    /// `B D z`, λ × n, and [`BLOCK`] elements of padding (read, never used, by the last
+    /// sample's blocks in the covariance update).
     y: Vec<f64>,
     /// The samples in the problem's coordinates, λ × n.
     xs: Vec<f64>,
@@ -574,12 +578,12 @@ impl CmaState {
             p_c: vec![0.0; n],
             cov: vec![0.0; n * n],
             b: vec![0.0; n * n],
-            bd_t: vec![0.0; n * n],
+            bd_panels: vec![0.0; n.div_ceil(PANEL) * PANEL * n],
             ziggurat: Ziggurat::new(),
             d: vec![1.0; n],
             work: vec![0.0; (n * n).max(2 * n)],
             z: vec![0.0; lambda * n],
-            y: vec![0.0; lambda * n],
+            y: vec![0.0; lambda * n + BLOCK],
             xs: vec![0.0; lambda * n],
             fs: vec![0.0; lambda],
             gs: vec![0.0; lambda * m],
@@ -643,17 +647,7 @@ impl CmaState {
     /// Coordinate `j` of genotype value `v` in the problem's units.
     #[inline]
     fn phenotype(&self, j: usize, v: f64) -> f64 {
-        let half = 0.5 * self.width[j];
-        let (lo, hi) = (self.centre[j] - half, self.centre[j] + half);
-        let x = self.centre[j] + self.width[j] * transform(v);
-        // `clamp(lo, hi)` (lo ≤ hi always) without its assertion.
-        if x < lo {
-            lo
-        } else if x > hi {
-            hi
-        } else {
-            x
-        }
+        phenotype(self.centre[j], self.width[j], v)
     }
 
     fn offer_best(&mut self, k: usize, f: f64, v: f64) {
@@ -675,15 +669,18 @@ impl CmaState {
         for k in 0..lambda {
             let z = &self.z[k * n..(k + 1) * n];
             let y = &mut self.y[k * n..(k + 1) * n];
-            // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`),
-            // one column of B D at a time.
-            y.fill(-0.0);
-            for (&zj, column) in z.iter().zip(self.bd_t.chunks_exact(n)) {
-                axpy(y, zj, column);
-            }
-            for j in 0..n {
-                let v = self.mean[j] + self.sigma * self.y[k * n + j];
-                self.xs[k * n + j] = self.phenotype(j, v);
+            // y_i = Σ_j (B_ij D_j) z_j, summed over j in order (from −0.0, as `Iterator::sum`).
+            panel_matvec(y, z, &self.bd_panels);
+            let xs = &mut self.xs[k * n..(k + 1) * n];
+            let sigma = self.sigma;
+            for ((((x, &m), &yj), &c), &w) in xs
+                .iter_mut()
+                .zip(&self.mean)
+                .zip(&*y)
+                .zip(&self.centre)
+                .zip(&self.width)
+            {
+                *x = phenotype(c, w, m + sigma * yj);
             }
         }
     }
@@ -761,21 +758,14 @@ impl CmaState {
         for j in 0..n {
             self.p_c[j] = (1.0 - p.c_c) * self.p_c[j] + if h_sigma { cc * self.yw[j] } else { 0.0 };
         }
-        // (47), upper triangle, then mirrored.
-        let delta = if h_sigma { 0.0 } else { p.c_c * (2.0 - p.c_c) };
-        let keep = 1.0 + p.c1 * delta - p.c1 - p.c_mu * p.weight_sum;
-        for i in 0..n {
-            for j in i..n {
-                self.cov[i * n + j] = keep * self.cov[i * n + j] + p.c1 * self.p_c[i] * self.p_c[j];
-            }
-        }
+        // (46): the rank-μ coefficients c_μ w°_i y_{i:λ}, written over z_{i:λ} (z is not
+        // needed again before the next sample).
         for r in 0..p.lambda {
             let w = self.weights[r];
             if w == 0.0 {
                 continue;
             }
             let k = self.order[r];
-            // (46)
             let w_circ = if w >= 0.0 {
                 w
             } else {
@@ -783,9 +773,38 @@ impl CmaState {
                 w * n as f64 / z2.max(f64::MIN_POSITIVE)
             };
             let a = p.c_mu * w_circ;
-            let y = &self.y[k * n..(k + 1) * n];
-            for i in 0..n {
-                axpy(&mut self.cov[i * n + i..(i + 1) * n], a * y[i], &y[i..]);
+            let (u, y) = (&mut self.z[k * n..(k + 1) * n], &self.y[k * n..(k + 1) * n]);
+            for (uj, &yj) in u.iter_mut().zip(y) {
+                *uj = a * yj;
+            }
+        }
+        // (47), upper triangle row by row, then mirrored: C_ij ← keep C_ij + c_1 p_ci p_cj,
+        // then + (c_μ w°_r y_ri) y_rj for the ranks r in order, in blocks of up to 16 columns
+        // whose sums stay in registers over all ranks (`RankMu::block`).
+        let delta = if h_sigma { 0.0 } else { p.c_c * (2.0 - p.c_c) };
+        let keep = 1.0 + p.c1 * delta - p.c1 - p.c_mu * p.weight_sum;
+        let lambda = p.lambda;
+        let ranks = RankMu {
+            n,
+            weights: &self.weights[..lambda],
+            order: &self.order[..lambda],
+            u: &self.z,
+            y: &self.y,
+            keep,
+        };
+        for i in 0..n {
+            let c1_pi = p.c1 * self.p_c[i];
+            let row = &mut self.cov[i * n + i..(i + 1) * n];
+            let mut j = 0;
+            while j < row.len() {
+                // The narrowest block that covers the rest (of at most 16 columns).
+                j += match row.len() - j {
+                    1 => ranks.block::<1>(row, &self.p_c, i, j, c1_pi),
+                    2 => ranks.block::<2>(row, &self.p_c, i, j, c1_pi),
+                    3 | 4 => ranks.block::<4>(row, &self.p_c, i, j, c1_pi),
+                    5..=8 => ranks.block::<8>(row, &self.p_c, i, j, c1_pi),
+                    _ => ranks.block::<BLOCK>(row, &self.p_c, i, j, c1_pi),
+                };
             }
         }
         for i in 0..n {
@@ -813,12 +832,19 @@ impl CmaState {
         self.refresh_bd();
     }
 
-    /// `bd_t = (B D)ᵀ` from `B` and `D`.
+    /// `bd_panels = B D` from `B` and `D`.
     fn refresh_bd(&mut self) {
         let n = self.n;
-        for (j, column) in self.bd_t.chunks_exact_mut(n).enumerate() {
-            for (i, c) in column.iter_mut().enumerate() {
-                *c = self.b[i * n + j] * self.d[j];
+        for (g, panel) in self.bd_panels.chunks_exact_mut(PANEL * n).enumerate() {
+            for (j, column) in panel.chunks_exact_mut(PANEL).enumerate() {
+                for (t, c) in column.iter_mut().enumerate() {
+                    let i = g * PANEL + t;
+                    *c = if i < n {
+                        self.b[i * n + j] * self.d[j]
+                    } else {
+                        0.0
+                    };
+                }
             }
         }
     }
@@ -880,7 +906,7 @@ impl CmaState {
             // The only allocation after `init`: once per restart to a new largest λ.
             self.weights.resize(lambda, 0.0);
             self.z.resize(lambda * n, 0.0);
-            self.y.resize(lambda * n, 0.0);
+            self.y.resize(lambda * n + BLOCK, 0.0);
             self.xs.resize(lambda * n, 0.0);
             self.fs.resize(lambda, 0.0);
             self.gs.resize(lambda * m, 0.0);
@@ -995,6 +1021,62 @@ fn deb_order(fa: f64, va: f64, fb: f64, vb: f64) -> Ordering {
     }
 }
 
+/// The operands of the covariance update (47), for [`RankMu::block`].
+struct RankMu<'a> {
+    n: usize,
+    /// The weights by rank (zero: the rank is skipped).
+    weights: &'a [f64],
+    /// The sample of each rank.
+    order: &'a [usize],
+    /// The rank-μ coefficient rows `c_μ w° y_k`, by sample.
+    u: &'a [f64],
+    /// The samples `y_k`, by sample.
+    y: &'a [f64],
+    keep: f64,
+}
+
+impl RankMu<'_> {
+    /// Columns `i + j .. i + j + w`, `w = min(W, n − i − j)` (returned), of row `i` of the upper
+    /// triangle (`row` is `C[i][i..]`): `keep C_ij + c_1 p_ci p_cj`, then `+ y_rj (c_μ w°_r
+    /// y_ri)` for the ranks in order, the sums in registers (the bits of one pass per term: the
+    /// same products, added in the same order). All `W ≤` [`BLOCK`] lanes are computed, those
+    /// beyond `w` from the next values in `y` (the next sample, or the padding) and dropped.
+    #[inline]
+    fn block<const W: usize>(
+        &self,
+        row: &mut [f64],
+        p_c: &[f64],
+        i: usize,
+        j: usize,
+        c1_pi: f64,
+    ) -> usize {
+        let n = self.n;
+        let w = (row.len() - j).min(W);
+        let (mut acc, mut pc) = ([0.0; W], [0.0; W]);
+        acc[..w].copy_from_slice(&row[j..j + w]);
+        pc[..w].copy_from_slice(&p_c[i + j..i + j + w]);
+        for t in 0..W {
+            acc[t] = self.keep * acc[t] + c1_pi * pc[t];
+        }
+        for (&weight, &k) in self.weights.iter().zip(self.order) {
+            if weight == 0.0 {
+                continue;
+            }
+            let ui = self.u[k * n + i];
+            let yk: [f64; W] = to_array(&self.y[k * n + i + j..]);
+            for t in 0..W {
+                acc[t] += yk[t] * ui;
+            }
+        }
+        row[j..j + w].copy_from_slice(&acc[..w]);
+        w
+    }
+}
+
+/// Columns per block of the covariance update ([`RankMu::block`]): sixteen sums in eight
+/// SSE2 registers.
+const BLOCK: usize = 16;
+
 /// `(min, max)` of finite-or-not values.
 fn range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
@@ -1002,12 +1084,38 @@ fn range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     })
 }
 
-/// `y_i += x_i · a` (in that order of operands: the products are those of the loops this
-/// replaces), over `min(len)` elements; separate borrows, so the loop vectorises.
+/// Rows per panel of [`CmaState`]'s `B D`: sixteen row sums in eight SSE2 registers, which
+/// leaves room for the column and the broadcast `z_j` (16 registers); at n = 30 it pads two
+/// zero rows, as eight would (at n = 10, six: the sampling is a small part of a generation
+/// there). The whole sampling step at n = 30 (`examples/overhead_profile.rs`): 5 300
+/// instructions per sample with 8 rows, 4 900 with 16.
+const PANEL: usize = 16;
+
+/// `y = M z` for `M` stored in panels of [`PANEL`] rows as `CmaState::bd_panels`, `n =
+/// y.len()`: each `y_i` summed over `j` in order from −0.0 (the bits of `Iterator::sum` of
+/// `M_ij z_j`), a panel of rows at a time with the sums in registers, so that `M` is read once and
+/// `y` written once.
 #[inline]
-fn axpy(y: &mut [f64], a: f64, x: &[f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += xi * a;
+fn panel_matvec(y: &mut [f64], z: &[f64], panels: &[f64]) {
+    let n = y.len();
+    for (panel, rows) in panels.chunks_exact(PANEL * n).zip(y.chunks_mut(PANEL)) {
+        let mut acc = [-0.0; PANEL];
+        for (column, &zj) in panel.chunks_exact(PANEL).zip(z) {
+            for t in 0..PANEL {
+                acc[t] += column[t] * zj;
+            }
+        }
+        rows.copy_from_slice(&acc[..rows.len()]);
+    }
+}
+
+/// The first `K` elements of `s` (at least `K` long) as an array (one bounds check, one
+/// block copy).
+#[inline]
+fn to_array<T: Copy, const K: usize>(s: &[T]) -> [T; K] {
+    match <[T; K]>::try_from(&s[..K]) {
+        Ok(a) => a,
+        Err(_) => unreachable!("a slice of length K"),
     }
 }
 
@@ -1110,6 +1218,23 @@ pub(crate) fn fill_standard_normal<R: Rng + ?Sized>(rng: &mut R, out: &mut [f64]
     }
 }
 
+/// Genotype value `v` of a variable with box centre `centre` and width `width` in the problem's
+/// units: `centre + width · T(v)`, kept in the box against rounding.
+#[inline]
+fn phenotype(centre: f64, width: f64, v: f64) -> f64 {
+    let half = 0.5 * width;
+    let (lo, hi) = (centre - half, centre + half);
+    let x = centre + width * transform(v);
+    // `clamp(lo, hi)` (lo ≤ hi always) without its assertion.
+    if x < lo {
+        lo
+    } else if x > hi {
+        hi
+    } else {
+        x
+    }
+}
+
 /// pycma's `BoundTransform` on `[−0.5, 0.5]` with margin [`BOUND_MARGIN`]: the identity inside
 /// `[−0.5 + a, 0.5 − a]`, quadratic to each bound (reached with slope 0 at `∓(0.5 + a)`),
 /// mirrored beyond `±(0.5 + a)` and periodic with period `2 (1 + 2a)`.
@@ -1178,7 +1303,8 @@ pub(crate) fn untransform(u: f64) -> f64 {
 /// (and the QL rotations vectorise); the result is transposed back at the end. The input is
 /// read from its upper triangle (the lower one of the transpose): `v` must be exactly
 /// symmetric, as the covariance matrix is. The arithmetic, element by element and in order, is
-/// the procedures' own.
+/// the procedures' own, except that `tql2`'s `√(p² + e²)` is computed plainly where that cannot
+/// over- or underflow ([`pythag`]) rather than by libm's `hypot`.
 pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     if n == 0 {
         return;
@@ -1193,6 +1319,7 @@ pub(crate) fn symmetric_eigen(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f
 }
 
 /// `tred2`: `v = Q`, `d` the diagonal and `e[1..]` the sub-diagonal of `Qᵀ A Q`.
+#[inline(never)]
 fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     // Transposed storage (see `symmetric_eigen`).
     let at = |i: usize, j: usize| j * n + i;
@@ -1293,6 +1420,7 @@ fn tridiagonalise(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
 
 /// `tql2`: the eigenvalues of the tridiagonal matrix (`d`, `e[1..]`) into `d`, the
 /// transformations accumulated into `v`'s columns.
+#[inline(never)]
 fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
     /// At most this many QL iterations per eigenvalue (about 1.5 are typical); a guard only.
     const MAX_ITERATIONS: usize = 60;
@@ -1316,7 +1444,7 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
                 // The shift.
                 let mut g = d[l];
                 let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = p.hypot(1.0);
+                let mut r = pythag(p, 1.0);
                 if p < 0.0 {
                     r = -r;
                 }
@@ -1339,7 +1467,7 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
                     s2 = s;
                     g = c * e[i];
                     h = c * p;
-                    r = p.hypot(e[i]);
+                    r = pythag(p, e[i]);
                     e[i + 1] = s * r;
                     s = e[i] / r;
                     c = p / r;
@@ -1365,6 +1493,20 @@ fn tridiagonal_ql(n: usize, v: &mut [f64], d: &mut [f64], e: &mut [f64]) {
         }
         d[l] += f;
         e[l] = 0.0;
+    }
+}
+
+/// `√(a² + b²)` as [`f64::hypot`], without its cost (a libm call of about 65 instructions here,
+/// more than the rest of a QL rotation's scalar work): the plain formula, within about one ulp,
+/// unless the sum of squares overflows or falls below the normal range, where `hypot`'s scaling
+/// is needed (never for a covariance matrix in normalised coordinates; kept for any input).
+#[inline]
+fn pythag(a: f64, b: f64) -> f64 {
+    let s = a * a + b * b;
+    if s.is_finite() && s >= f64::MIN_POSITIVE {
+        s.sqrt()
+    } else {
+        a.hypot(b)
     }
 }
 
@@ -1436,6 +1578,109 @@ mod tests {
                     }
                 }
             }
+        }
+    }
+
+    /// Eigenvalues of a symmetric matrix by cyclic Jacobi rotations (an independent method,
+    /// for the check below), ascending.
+    fn jacobi_eigenvalues(n: usize, m: &[f64]) -> Vec<f64> {
+        let mut a = m.to_vec();
+        for _sweep in 0..100 {
+            let off: f64 = (0..n)
+                .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+                .map(|(i, j)| a[i * n + j] * a[i * n + j])
+                .sum();
+            if off < 1e-40 {
+                break;
+            }
+            for p in 0..n {
+                for q in p + 1..n {
+                    let apq = a[p * n + q];
+                    if apq == 0.0 {
+                        continue;
+                    }
+                    let theta = (a[q * n + q] - a[p * n + p]) / (2.0 * apq);
+                    let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
+                    let t = if theta == 0.0 { 1.0 } else { t };
+                    let c = 1.0 / (t * t + 1.0).sqrt();
+                    let s = t * c;
+                    for k in 0..n {
+                        let (akp, akq) = (a[k * n + p], a[k * n + q]);
+                        a[k * n + p] = c * akp - s * akq;
+                        a[k * n + q] = s * akp + c * akq;
+                    }
+                    for k in 0..n {
+                        let (apk, aqk) = (a[p * n + k], a[q * n + k]);
+                        a[p * n + k] = c * apk - s * aqk;
+                        a[q * n + k] = s * apk + c * aqk;
+                    }
+                }
+            }
+        }
+        let mut d: Vec<f64> = (0..n).map(|i| a[i * n + i]).collect();
+        d.sort_by(f64::total_cmp);
+        d
+    }
+
+    /// tred2 + tql2 against Jacobi on random SPD matrices `A Aᵀ + εI` (eigenvalues to 1e-13 of
+    /// the largest), with the reconstruction `B diag(d) Bᵀ = C` and `Bᵀ B = I` to 1e-13.
+    #[test]
+    fn eigen_matches_jacobi_on_random_spd_matrices() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        for n in [2, 5, 10, 30] {
+            for _ in 0..5 {
+                let mut a = vec![0.0; n * n];
+                fill_standard_normal(&mut rng, &mut a);
+                let mut c = vec![0.0; n * n];
+                for i in 0..n {
+                    for j in 0..n {
+                        c[i * n + j] = (0..n).map(|k| a[i * n + k] * a[j * n + k]).sum::<f64>()
+                            + if i == j { 1e-3 } else { 0.0 };
+                    }
+                }
+                // exactly symmetric, as the covariance update leaves C
+                for i in 0..n {
+                    for j in 0..i {
+                        c[i * n + j] = c[j * n + i];
+                    }
+                }
+                let mut v = c.clone();
+                let (mut d, mut e) = (vec![0.0; n], vec![0.0; n]);
+                symmetric_eigen(n, &mut v, &mut d, &mut e);
+                let mut sorted = d.clone();
+                sorted.sort_by(f64::total_cmp);
+                let reference = jacobi_eigenvalues(n, &c);
+                let max = reference[n - 1];
+                for (x, r) in sorted.iter().zip(&reference) {
+                    assert!((x - r).abs() <= 1e-13 * max, "n {n}: {x} vs {r}");
+                }
+                for i in 0..n {
+                    for j in 0..n {
+                        let r: f64 = (0..n).map(|k| v[i * n + k] * d[k] * v[j * n + k]).sum();
+                        assert!((r - c[i * n + j]).abs() <= 1e-13 * max, "n {n} ({i}, {j})");
+                        let o: f64 = (0..n).map(|k| v[k * n + i] * v[k * n + j]).sum();
+                        assert_relative_eq!(o, if i == j { 1.0 } else { 0.0 }, epsilon = 1e-13);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn pythag_is_hypot_within_an_ulp_and_safe_at_the_extremes() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..10_000 {
+            let a = (rng.random::<f64>() - 0.5) * 10f64.powi(rng.random_range(-8..8));
+            let b = (rng.random::<f64>() - 0.5) * 10f64.powi(rng.random_range(-8..8));
+            let (p, h) = (pythag(a, b), a.hypot(b));
+            assert!(
+                (p - h).abs() <= 2.0 * f64::EPSILON * h,
+                "{a} {b}: {p} vs {h}"
+            );
+        }
+        // overflow and underflow of the squares fall back to hypot's scaling
+        for (a, b) in [(1e200, 3e200), (-1e-200, 4e-200), (0.0, 0.0), (5e-324, 0.0)] {
+            assert_eq!(pythag(a, b).to_bits(), a.hypot(b).to_bits(), "{a} {b}");
         }
     }
 
