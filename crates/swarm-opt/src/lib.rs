@@ -32,7 +32,7 @@ pub use de::{De, DeSettings, DeStrategy};
 pub use error::Error;
 pub use handling::{BoundaryHandling, ConstraintHandling, EpsilonLevel};
 pub use jde::{Jde, JdeState};
-pub use lshade::{Lshade, LshadeState};
+pub use lshade::{Lshade, LshadeState, LshadeVariant};
 pub use multi::{MultiProblem, validate_multi_problem};
 pub use multi_runner::{FrontPoint, FrontRecord, MultiObserver, MultiReport, MultiRunner};
 pub use nelder_mead::{InitialStep, NelderMead, Simplex};

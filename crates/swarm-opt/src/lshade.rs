@@ -32,6 +32,31 @@
 //! ([`Termination::Converged`](crate::Termination::Converged)). Give the runner the same (or no)
 //! evaluation limit.
 //!
+//! # The jSO variant
+//!
+//! [`LshadeVariant::Jso`] ([`Lshade::JSO`]) is jSO: J. Brest, M. S. Maučec, B. Bošković, "Single
+//! objective real-parameter optimization: algorithm jSO", Proc. IEEE CEC 2017, 1311–1318,
+//! doi:10.1109/CEC.2017.7969456 (second in the CEC 2017 competition), which is iL-SHADE
+//! (Brest et al., CEC 2016, doi:10.1109/CEC.2016.7743922) with a weighted mutation. With
+//! `nfe` the evaluations so far and `MAX` the budget, it changes L-SHADE in these points:
+//!
+//! - `N_init = round(25 · √D · ln D)` (48 at D = 3), H = 5, archive rate 1, both memories start
+//!   at `M_F = 0.3`, `M_CR = 0.8`, and the last slot `M_H` holds `(0.9, 0.9)` for good;
+//! - `CR_i` is raised to at least 0.7 while `nfe < 0.25 MAX` and 0.6 while `nfe < 0.5 MAX`; `F_i`
+//!   is capped at 0.7 while `nfe < 0.6 MAX`;
+//! - current-to-pBest-w/1: `v = x_i + F_w (x_pbest − x_i) + F_i (x_r1 − x̃_r2)` with
+//!   `F_w = 0.7 F_i` (`nfe < 0.2 MAX`), `0.8 F_i` (`nfe < 0.4 MAX`), `1.2 F_i` after; `x_pbest ≠ x_i`
+//!   while `nfe < 0.5 MAX`;
+//! - p falls linearly from `p_max` (the [`with_p`](Lshade::with_p) setting, 0.25) to `p_max / 2`:
+//!   `p = p_max (1 − nfe / (2 MAX))` (the paper's rule; the authors' code compounds this factor
+//!   once per reduction);
+//! - the memory update averages with the old value: `M_F,k = (mean_WL(S_F) + M_F,k) / 2`, and
+//!   likewise `M_CR,k` (⊥ stays ⊥ as in L-SHADE); the slot index cycles through all H slots as
+//!   in the authors' code, and an update that falls on the fixed slot is dropped (their code
+//!   writes it there but never reads it: the same run).
+//!
+//! Everything else (archive, midpoint repair, LPSR, the constraint handling) is L-SHADE's.
+//!
 //! Under constraints the comparisons are Deb's rules; the improvement `Δ_i` is `|f(x_i) − f(u_i)|`
 //! for a feasible parent and the drop in total violation otherwise. Under
 //! [`ConstraintHandling::Epsilon`] every comparison (ranking, selection, size reduction) is the
@@ -55,6 +80,23 @@ pub const LSHADE_MIN_POPULATION: usize = 4;
 /// The terminal value ⊥ of the CR memory (any negative value reads as ⊥).
 const TERMINAL: f64 = -1.0;
 
+/// jSO's fixed last memory slot, `M_F,H = M_CR,H = 0.9`.
+const JSO_FIXED_SLOT: f64 = 0.9;
+
+/// Which member of the L-SHADE family an [`Lshade`] runs (see the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
+#[non_exhaustive]
+pub enum LshadeVariant {
+    /// L-SHADE as Tanabe & Fukunaga (CEC 2014) describe it (the default; serde `"lshade"`).
+    #[default]
+    Lshade,
+    /// jSO (Brest, Maučec & Bošković, CEC 2017; serde `"jso"`): weighted current-to-pbest
+    /// mutation, phase-dependent F and CR limits, a falling p, averaged memory updates.
+    Jso,
+}
+
 validated_settings! {
     /// L-SHADE (Tanabe & Fukunaga 2014) with the paper's defaults: `N_init = 18·D`, H = 6,
     /// p = 0.11, archive rate 2.6, a budget of 10 000·D evaluations; Deb's rules for
@@ -74,6 +116,17 @@ validated_settings! {
     /// assert!(Lshade::default().with_p(0.0).is_err());
     /// # Ok::<(), swarm_opt::Error>(())
     /// ```
+    ///
+    /// jSO ([`Lshade::JSO`]) at the same budget:
+    /// ```
+    /// use swarm_opt::{Lshade, LshadeVariant, Runner, benchmarks::Rosenbrock};
+    /// let jso = Lshade::JSO.with_max_evaluations(20_000)?;
+    /// assert_eq!(jso.variant(), LshadeVariant::Jso);
+    /// assert_eq!(jso.initial_population(4), 69); // round(25 · √4 · ln 4)
+    /// let report = Runner::new(Rosenbrock::new(4), jso).unlimited_generations().run()?;
+    /// assert!(report.objective < 1e-8);
+    /// # Ok::<(), swarm_opt::Error>(())
+    /// ```
     pub struct Lshade via LshadeTwin = "LshadeTwin" {
         population: Option<usize>,
         memory_size: usize,
@@ -81,9 +134,11 @@ validated_settings! {
         archive_rate: f64,
         max_evaluations: Option<usize>,
         constraints: ConstraintHandling,
+        variant: LshadeVariant,
     }
     |r| {
         let mut l = Lshade::default()
+            .with_variant(r.variant)
             .with_memory_size(r.memory_size)?
             .with_p(r.p)?
             .with_archive_rate(r.archive_rate)?
@@ -113,6 +168,18 @@ impl Lshade {
         archive_rate: 2.6,
         max_evaluations: None,
         constraints: ConstraintHandling::Deb,
+        variant: LshadeVariant::Lshade,
+    };
+    /// jSO's settings (Brest, Maučec & Bošković 2017): H = 5, `p_max` = 0.25, archive rate 1,
+    /// `N_init = round(25 · √D · ln D)`, [`LshadeVariant::Jso`]; Deb's rules for constraints.
+    pub const JSO: Self = Self {
+        population: None,
+        memory_size: 5,
+        p: 0.25,
+        archive_rate: 1.0,
+        max_evaluations: None,
+        constraints: ConstraintHandling::Deb,
+        variant: LshadeVariant::Jso,
     };
     /// The smallest initial population ([`LSHADE_MIN_POPULATION`]).
     pub const MIN_POPULATION: usize = LSHADE_MIN_POPULATION;
@@ -198,16 +265,35 @@ impl Lshade {
         self.constraints = constraints;
         self
     }
+    /// The variant's rules, keeping the other settings (H, p, archive rate, population):
+    /// start from [`Lshade::JSO`] for jSO's settings as well.
+    #[must_use]
+    pub fn with_variant(mut self, variant: LshadeVariant) -> Self {
+        self.variant = variant;
+        self
+    }
+    /// The variant.
+    #[must_use]
+    pub fn variant(&self) -> LshadeVariant {
+        self.variant
+    }
     /// The configured initial population (`None`: 18·D).
     #[must_use]
     pub fn population(&self) -> Option<usize> {
         self.population
     }
-    /// The initial population for a problem of `dimension` variables.
+    /// The initial population for a problem of `dimension` variables: the setting, else 18·D
+    /// (jSO: `round(25 · √D · ln D)`), at least [`Self::MIN_POPULATION`].
     #[must_use]
     pub fn initial_population(&self, dimension: usize) -> usize {
-        self.population
-            .unwrap_or((Self::POPULATION_PER_VARIABLE * dimension).max(Self::MIN_POPULATION))
+        let default = match self.variant {
+            LshadeVariant::Lshade => Self::POPULATION_PER_VARIABLE * dimension,
+            LshadeVariant::Jso => {
+                let d = dimension as f64;
+                (25.0 * d.sqrt() * d.ln()).round() as usize
+            }
+        };
+        self.population.unwrap_or(default.max(Self::MIN_POPULATION))
     }
     /// The configured budget (`None`: 10 000·D).
     #[must_use]
@@ -330,6 +416,51 @@ impl State for LshadeState {
     }
 }
 
+/// The per-generation rules of a variant at the budget fraction `t = nfe / MAX_NFE`
+/// (L-SHADE: no floors, caps or weights, so its arithmetic is unchanged).
+#[derive(Debug, Clone, Copy)]
+struct Phase {
+    p_factor: f64,
+    cr_floor: f64,
+    f_cap: f64,
+    fw_scale: f64,
+    pbest_not_self: bool,
+}
+
+impl Phase {
+    fn of(variant: LshadeVariant, t: f64) -> Self {
+        match variant {
+            LshadeVariant::Lshade => Self {
+                p_factor: 1.0,
+                cr_floor: 0.0,
+                f_cap: 1.0,
+                fw_scale: 1.0,
+                pbest_not_self: false,
+            },
+            // Brest, Maučec & Bošković (2017), Algorithm 1 and the authors' code.
+            LshadeVariant::Jso => Self {
+                p_factor: 1.0 - 0.5 * t.min(1.0),
+                cr_floor: if t < 0.25 {
+                    0.7
+                } else if t < 0.5 {
+                    0.6
+                } else {
+                    0.0
+                },
+                f_cap: if t < 0.6 { 0.7 } else { 1.0 },
+                fw_scale: if t < 0.2 {
+                    0.7
+                } else if t < 0.4 {
+                    0.8
+                } else {
+                    1.2
+                },
+                pbest_not_self: t < 0.5,
+            },
+        }
+    }
+}
+
 /// A standard normal deviate (Box–Muller, one pair of uniforms per deviate).
 #[inline]
 fn normal<R: Rng + ?Sized>(rng: &mut R) -> f64 {
@@ -379,12 +510,23 @@ impl Algorithm for Lshade {
         let mut population = Population::new(problem, n)?;
         population.initialise_from(problem, starts, rng, self.constraints)?;
         let capacity = archive_size(n, self.archive_rate);
+        let (mf, mcr) = match self.variant {
+            LshadeVariant::Lshade => (0.5, 0.5),
+            LshadeVariant::Jso => (0.3, 0.8),
+        };
+        let (mut memory_f, mut memory_cr) =
+            (vec![mf; self.memory_size], vec![mcr; self.memory_size]);
+        if self.variant == LshadeVariant::Jso {
+            // jSO's last slot is fixed at (0.9, 0.9) and never updated.
+            memory_f[self.memory_size - 1] = JSO_FIXED_SLOT;
+            memory_cr[self.memory_size - 1] = JSO_FIXED_SLOT;
+        }
         Ok(LshadeState {
             population,
             initial_population: n,
             max_evaluations: self.budget(d),
-            memory_f: vec![0.5; self.memory_size],
-            memory_cr: vec![0.5; self.memory_size],
+            memory_f,
+            memory_cr,
             memory_position: 0,
             archive: vec![0.0; capacity * d],
             archive_len: 0,
@@ -436,7 +578,12 @@ impl Algorithm for Lshade {
         for (k, o) in order.iter_mut().enumerate() {
             *o = k;
         }
-        let p_num = ((self.p * np as f64).round() as usize).clamp(2, np);
+        let phase = Phase::of(
+            self.variant,
+            population.evaluations() as f64 / *max_evaluations as f64,
+        );
+        let p = self.p * phase.p_factor;
+        let p_num = ((p * np as f64).round() as usize).clamp(2, np);
         {
             let (fo, vo) = (
                 population.personal_best_objectives(),
@@ -469,20 +616,32 @@ impl Algorithm for Lshade {
                 let x = row.personal_bests;
                 let r = rng.random_range(0..h);
                 let (mf, mcr) = (memory_f[r], memory_cr[r]);
-                let cr = if mcr < 0.0 {
+                let mut cr = if mcr < 0.0 {
                     0.0
                 } else {
                     (mcr + 0.1 * normal(rng)).clamp(0.0, 1.0)
                 };
-                let f = loop {
+                if cr < phase.cr_floor {
+                    cr = phase.cr_floor;
+                }
+                let mut f = loop {
                     let f = mf + 0.1 * (PI * (rng.random::<f64>() - 0.5)).tan();
                     if f > 0.0 {
                         break f.min(1.0);
                     }
                 };
+                if f > phase.f_cap {
+                    f = phase.f_cap;
+                }
                 trial_f[i] = f;
                 trial_cr[i] = cr;
-                let pbest = pbest_pool[rng.random_range(0..p_num)];
+                let pbest = loop {
+                    let b = pbest_pool[rng.random_range(0..p_num)];
+                    if !(phase.pbest_not_self && b == i) {
+                        break b;
+                    }
+                };
+                let fw = f * phase.fw_scale;
                 let r1 = loop {
                     let r = rng.random_range(0..np);
                     if r != i {
@@ -506,7 +665,7 @@ impl Algorithm for Lshade {
                 for j in 0..d {
                     let xi = xs[j];
                     trial[j] = if j == jrand || rng.random::<f64>() < cr {
-                        let v = xi + f * (xp[j] - xi) + f * (x1[j] - x_r2[j]);
+                        let v = xi + fw * (xp[j] - xi) + f * (x1[j] - x_r2[j]);
                         let (lo, hi) = bounds[j];
                         if v < lo {
                             0.5 * (lo + xi)
@@ -558,8 +717,14 @@ impl Algorithm for Lshade {
         population.rescan_global_best();
 
         // Success-history memory update (slot k cycles through 0..H).
-        if !success_f.is_empty() {
+        let fixed = self.variant == LshadeVariant::Jso && *memory_position == h - 1;
+        if !success_f.is_empty() && fixed {
+            // jSO: the update that falls on the fixed slot is not kept (the authors' code
+            // writes it there and never reads it).
+            *memory_position = 0;
+        } else if !success_f.is_empty() {
             let k = *memory_position;
+            let (old_f, old_cr) = (memory_f[k], memory_cr[k]);
             memory_f[k] = lehmer(success_f, success_weight);
             let max_cr = success_cr.iter().copied().fold(0.0, f64::max);
             memory_cr[k] = if memory_cr[k] < 0.0 || max_cr <= 0.0 {
@@ -567,6 +732,12 @@ impl Algorithm for Lshade {
             } else {
                 lehmer(success_cr, success_weight)
             };
+            if self.variant == LshadeVariant::Jso {
+                memory_f[k] = 0.5 * (memory_f[k] + old_f);
+                if memory_cr[k] >= 0.0 {
+                    memory_cr[k] = 0.5 * (memory_cr[k] + old_cr);
+                }
+            }
             *memory_position = (k + 1) % h;
         }
 
@@ -583,5 +754,51 @@ impl Algorithm for Lshade {
         }
         population.finish_generation();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// L-SHADE's phase changes nothing; jSO's follows the paper's breakpoints 0.2, 0.25, 0.4,
+    /// 0.5 and 0.6 of the budget, and p falls linearly to half.
+    #[test]
+    fn phases_follow_the_papers_schedules() {
+        for t in [0.0, 0.3, 0.7, 1.0, 2.0] {
+            let l = Phase::of(LshadeVariant::Lshade, t);
+            assert_eq!(
+                (
+                    l.p_factor,
+                    l.cr_floor,
+                    l.f_cap,
+                    l.fw_scale,
+                    l.pbest_not_self
+                ),
+                (1.0, 0.0, 1.0, 1.0, false),
+                "t = {t}"
+            );
+        }
+        // (t, cr floor, F cap, F_w / F, pbest ≠ target, p / p_max)
+        let expected = [
+            (0.0, 0.7, 0.7, 0.7, true, 1.0),
+            (0.19, 0.7, 0.7, 0.7, true, 0.905),
+            (0.2, 0.7, 0.7, 0.8, true, 0.9),
+            (0.25, 0.6, 0.7, 0.8, true, 0.875),
+            (0.4, 0.6, 0.7, 1.2, true, 0.8),
+            (0.5, 0.0, 0.7, 1.2, false, 0.75),
+            (0.6, 0.0, 1.0, 1.2, false, 0.7),
+            (1.0, 0.0, 1.0, 1.2, false, 0.5),
+            (1.5, 0.0, 1.0, 1.2, false, 0.5),
+        ];
+        for (t, cr, f, fw, not_self, p) in expected {
+            let j = Phase::of(LshadeVariant::Jso, t);
+            assert_eq!(
+                (j.cr_floor, j.f_cap, j.fw_scale, j.pbest_not_self),
+                (cr, f, fw, not_self),
+                "t = {t}"
+            );
+            assert!((j.p_factor - p).abs() < 1e-12, "t = {t}: {}", j.p_factor);
+        }
     }
 }

@@ -44,6 +44,7 @@ fn algorithms() -> Vec<AnyAlgorithm> {
             .into(),
         // A small budget, so that the population shrinks within the 20 generations.
         Lshade::default().with_max_evaluations(2000).unwrap().into(),
+        Lshade::JSO.with_max_evaluations(2000).unwrap().into(),
         Lshade::default()
             .with_max_evaluations(2000)
             .unwrap()

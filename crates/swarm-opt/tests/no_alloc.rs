@@ -79,7 +79,7 @@ fn main() {
     cma_allocates_only_at_restarts(&Rastrigin::new(5));
     cma_allocates_only_at_restarts(&G06);
     println!(
-        "no_alloc: 0 allocations in 30 steps of each of 19 algorithm settings on 2 problems; CMA-ES only at restarts"
+        "no_alloc: 0 allocations in 30 steps of each of 20 algorithm settings on 2 problems; CMA-ES only at restarts"
     );
     nsga2_generations_do_not_allocate();
     println!("no_alloc: 0 allocations in 30 NSGA-II generations on ZDT1 and TNK");
@@ -126,7 +126,7 @@ fn generations_do_not_allocate() {
             .with_control_evaluations(1000)
             .unwrap(),
     );
-    let algorithms: [AnyAlgorithm; 19] = [
+    let algorithms: [AnyAlgorithm; 20] = [
         Pso::default().into(),
         Pso::default()
             .with_boundary(BoundaryHandling::Reflect)
@@ -167,6 +167,8 @@ fn generations_do_not_allocate() {
             .unwrap()
             .with_constraint_handling(resample)
             .into(),
+        // jSO: its phases change within the 30 steps at this budget.
+        Lshade::JSO.with_max_evaluations(1500).unwrap().into(),
         De::default().with_constraint_handling(epsilon).into(),
         Lshade::default()
             .with_max_evaluations(3000)
