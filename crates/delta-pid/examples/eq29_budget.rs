@@ -33,8 +33,8 @@
 
 use delta_pid::freqspec::LoopSpec;
 use delta_pid::swarm_opt::{
-    Algorithm, AnyAlgorithm, ChaCha8Rng, CmaEs, ConstraintHandling, EpsilonLevel, NelderMead,
-    Problem, Runner, State, rand::SeedableRng,
+    Algorithm, AnyAlgorithm, ChaCha8Rng, CmaEs, ConstraintHandling, DeStrategy, EpsilonLevel,
+    Lshade, NelderMead, Problem, Runner, State, rand::SeedableRng,
 };
 use delta_pid::tuning::{
     BEST_KNOWN, Eq23Pid, FlatPhase, GainBounds, NUM_CONSTRAINTS, SearchScale, TuningProblem,
@@ -52,6 +52,9 @@ fn main() {
     let mut cma_polish: Option<(usize, f64)> = None;
     let mut handoff: Option<(usize, String)> = None;
     let mut lshade_p: Option<f64> = None;
+    let mut de_f: Option<f64> = None;
+    let mut de_cr: Option<f64> = None;
+    let mut de_strategy: Option<DeStrategy> = None;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let value = args.next().unwrap_or_default();
@@ -64,6 +67,16 @@ fn main() {
             "--polish" => polish = value.parse().expect("--polish N"),
             "--first-seed" => first_seed = value.parse().expect("--first-seed S"),
             "--lshade-p" => lshade_p = Some(value.parse().expect("--lshade-p P")),
+            "--de-f" => de_f = Some(value.parse().expect("--de-f F")),
+            "--de-cr" => de_cr = Some(value.parse().expect("--de-cr CR")),
+            "--de-strategy" => {
+                de_strategy = Some(match value.as_str() {
+                    "rand1" => DeStrategy::Rand1Bin,
+                    "best1" => DeStrategy::Best1Bin,
+                    "current-to-best1" => DeStrategy::CurrentToBest1Bin,
+                    _ => panic!("--de-strategy rand1|best1|current-to-best1"),
+                })
+            }
             "--handoff" => {
                 let (n, a) = value.split_once(',').expect("--handoff N,ALGORITHM");
                 handoff = Some((n.parse().expect("N"), a.to_owned()));
@@ -118,11 +131,14 @@ fn main() {
     }
     println!();
     println!(
-        "| algorithm | success (cost ≤ 1.01 · best known, feasible) | median cost | worst cost | median evaluations |"
+        "| algorithm | success (cost ≤ 1.01 · best known, feasible) | median cost | worst cost | median evaluations | failures in B / in A |"
     );
-    println!("|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|");
     for name in algorithms.split(',') {
-        let a: AnyAlgorithm = name.parse().expect("an algorithm name");
+        let a: AnyAlgorithm = match name {
+            "jso" => Lshade::JSO.into(),
+            _ => name.parse().expect("an algorithm name"),
+        };
         let a = match population {
             Some(n) => a.with_population(n).expect("a valid population"),
             None => a,
@@ -143,13 +159,26 @@ fn main() {
                     None => l.into(),
                 }
             }
+            AnyAlgorithm::De(mut de) => {
+                if let Some(f) = de_f {
+                    de = de.with_f(f).expect("F in (0, 2]");
+                }
+                if let Some(cr) = de_cr {
+                    de = de.with_cr(cr).expect("CR in [0, 1]");
+                }
+                if let Some(strategy) = de_strategy {
+                    de = de.with_strategy(strategy);
+                }
+                de.into()
+            }
             other => other,
         };
+        let (mut in_b, mut in_a) = (0, 0);
         let mut costs = Vec::new();
         let mut evaluations = Vec::new();
         let mut ok = 0;
         for seed in first_seed..first_seed + seeds {
-            let (mut cost, mut used) = (f64::INFINITY, 0);
+            let (mut cost, mut used, mut kp) = (f64::INFINITY, 0, f64::NAN);
             for r in 0..runs as u64 {
                 let mut runner = Runner::new(&problem, a)
                     .seed(seed + 1000 * r)
@@ -211,26 +240,35 @@ fn main() {
                     if r.1 && (!report.feasible || r.0 < report.objective) {
                         report.objective = r.0;
                         report.feasible = true;
+                        report.x = st.best_position().to_vec();
                     }
                 }
-                if report.feasible {
-                    cost = cost.min(report.objective);
+                if report.feasible && report.objective < cost {
+                    cost = report.objective;
+                    kp = report.x[0].exp();
                 }
                 used += report.evaluations;
             }
-            ok += usize::from(cost <= 1.01 * best);
+            let success = cost <= 1.01 * best;
+            ok += usize::from(success);
+            // A failure's basin: family B has Kp ≈ 1 536, family A Kp ≈ 421–428 (see the
+            // README's landscape).
+            if !success && kp > 1000.0 {
+                in_b += 1;
+            } else if !success && kp.is_finite() {
+                in_a += 1;
+            }
             costs.push(cost);
             evaluations.push(used);
         }
         costs.sort_by(f64::total_cmp);
         evaluations.sort_unstable();
         println!(
-            "| {} | {ok}/{seeds} ({:.0} %) | {:.6} | {:.6} | {} |",
-            a.key(),
+            "| {name} | {ok}/{seeds} ({:.0} %) | {:.6} | {:.6} | {} | {in_b} / {in_a} |",
             100.0 * ok as f64 / seeds as f64,
             costs[costs.len() / 2],
             costs[costs.len() - 1],
-            evaluations[evaluations.len() / 2]
+            evaluations[evaluations.len() / 2],
         );
     }
 }

@@ -123,7 +123,10 @@ validated_settings! {
     /// let jso = Lshade::JSO.with_max_evaluations(20_000)?;
     /// assert_eq!(jso.variant(), LshadeVariant::Jso);
     /// assert_eq!(jso.initial_population(4), 69); // round(25 · √4 · ln 4)
-    /// let report = Runner::new(Rosenbrock::new(4), jso).unlimited_generations().run()?;
+    /// let report = Runner::new(Rosenbrock::new(4), jso)
+    ///     .unlimited_generations()
+    ///     .max_evaluations(40_000)
+    ///     .run()?;
     /// assert!(report.objective < 1e-8);
     /// # Ok::<(), swarm_opt::Error>(())
     /// ```
