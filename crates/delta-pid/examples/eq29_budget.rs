@@ -8,6 +8,7 @@
 //! cargo run --release -p delta-pid --example eq29_budget -- --seeds 20 --budget 2550 --algorithms de,jde
 //! cargo run --release -p delta-pid --example eq29_budget -- --algorithms lshade,cmaes --population 20
 //! cargo run --release -p delta-pid --example eq29_budget -- --algorithms lshade,jde --runs 2
+//! cargo run --release -p delta-pid --example eq29_budget -- --algorithms jso --lshade-p 0.5 --first-seed 50 --seeds 300
 //! ```
 //!
 //! `--runs K` (default 1) splits each seed's budget into K independent runs of budget / K
@@ -25,7 +26,22 @@
 //! evaluations to one CMA-ES run (σ = SIGMA of the ranges, no restarts) from the global run's
 //! best point; `--handoff N,ALGORITHM` runs the named algorithm for N evaluations, then
 //! ALGORITHM from its final population (as start points, same population size) for the rest;
-//! `--lshade-p P` sets L-SHADE's p.
+//! `--lshade-p P` sets L-SHADE's p (jSO's `p_max`).
+//!
+//! `--algorithms jso` is [`Lshade::JSO`] (the L-SHADE variant of Brest, Maučec & Bošković,
+//! CEC 2017), with the same budget handling as `lshade`; `--algorithms jso --lshade-p 0.5` is
+//! the setting the README's eq. 29 evidence chose on seeds 0–49. `--de-f F`, `--de-cr CR` and
+//! `--de-strategy rand1|best1|current-to-best1` set DE's operator.
+//!
+//! Tried and not kept (kept here so that the runs can be repeated): `--lhs on` starts the
+//! population algorithms from a Latin hypercube of their population size; `--opposition on`
+//! from the best half of `N` uniform points and their opposites (Rahnamayan, Tizhoosh &
+//! Salama 2008; the 2N evaluations are counted and taken from the run's budget); `--race K,B`
+//! runs K independent runs to B evaluations each and continues the best (by violation, then
+//! cost) with what is left (L-SHADE/jSO get that as their own budget).
+//!
+//! The last column counts the failures by basin: B (the end point's Kp > 1 000, family B's
+//! Kp ≈ 1 536) and A (the others, family A's shelf or a run not converged).
 //!
 //! Every algorithm gets the same evaluation budget (checked between generations, so a run may
 //! overshoot by less than one generation; L-SHADE gets it as its own `max_evaluations`, so its
@@ -34,7 +50,7 @@
 use delta_pid::freqspec::LoopSpec;
 use delta_pid::swarm_opt::{
     Algorithm, AnyAlgorithm, ChaCha8Rng, CmaEs, ConstraintHandling, DeStrategy, EpsilonLevel,
-    Lshade, NelderMead, Problem, Runner, State, rand::SeedableRng,
+    Lshade, NelderMead, Problem, Report, Runner, State, Termination, rand::SeedableRng,
 };
 use delta_pid::tuning::{
     BEST_KNOWN, Eq23Pid, FlatPhase, GainBounds, NUM_CONSTRAINTS, SearchScale, TuningProblem,
@@ -53,6 +69,9 @@ fn main() {
     let mut handoff: Option<(usize, String)> = None;
     let mut lshade_p: Option<f64> = None;
     let mut de_f: Option<f64> = None;
+    let mut lhs = false;
+    let mut opposition = false;
+    let mut race: Option<(usize, usize)> = None;
     let mut de_cr: Option<f64> = None;
     let mut de_strategy: Option<DeStrategy> = None;
     let mut args = std::env::args().skip(1);
@@ -68,6 +87,12 @@ fn main() {
             "--first-seed" => first_seed = value.parse().expect("--first-seed S"),
             "--lshade-p" => lshade_p = Some(value.parse().expect("--lshade-p P")),
             "--de-f" => de_f = Some(value.parse().expect("--de-f F")),
+            "--lhs" => lhs = value == "on",
+            "--opposition" => opposition = value == "on",
+            "--race" => {
+                let (k, b) = value.split_once(',').expect("--race K,B");
+                race = Some((k.parse().expect("K"), b.parse().expect("B")));
+            }
             "--de-cr" => de_cr = Some(value.parse().expect("--de-cr CR")),
             "--de-strategy" => {
                 de_strategy = Some(match value.as_str() {
@@ -150,7 +175,20 @@ fn main() {
             _ => a,
         };
         let cma_n = cma_polish.map_or(0, |c| c.0);
-        let part = budget / runs - polish - cma_n;
+        let mut part = budget / runs - polish - cma_n;
+        let n_init = match a {
+            AnyAlgorithm::Lshade(l) => l.initial_population(problem.dimension()),
+            other => other.population().unwrap_or(0),
+        };
+        if opposition {
+            // 2·N_init evaluations choose the start population (counted).
+            part -= 2 * n_init;
+        }
+        if let Some((k, b)) = race {
+            // K runs to B evaluations each; the best one continues to its own budget, which is
+            // what is left: part − (K − 1)·B.
+            part -= (k - 1) * b;
+        }
         let a = match a {
             AnyAlgorithm::Lshade(l) => {
                 let l = l.with_max_evaluations(part).expect("budget > 0");
@@ -184,6 +222,15 @@ fn main() {
                     .seed(seed + 1000 * r)
                     .unlimited_generations()
                     .max_evaluations(part);
+                if lhs {
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000 * r + 300);
+                    runner = runner.starts(&latin_hypercube(problem.bounds(), n_init, &mut rng));
+                }
+                if opposition {
+                    let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000 * r + 300);
+                    runner = runner.starts(&opposition_start(&problem, n_init, &mut rng));
+                    used += 2 * n_init;
+                }
                 if polish > 0 {
                     runner = runner.polish(
                         NelderMead::default()
@@ -191,7 +238,41 @@ fn main() {
                             .expect("polish > 0"),
                     );
                 }
-                let mut report = if let Some((first, ref second)) = handoff {
+                let mut report = if let Some((k, b)) = race {
+                    let mut states = Vec::new();
+                    for q in 0..k as u64 {
+                        let mut rng = ChaCha8Rng::seed_from_u64(seed + 1000 * r + 100 * q);
+                        let mut st = a.init(&problem, &mut rng).expect("valid settings");
+                        while st.evaluations() < b && !st.is_converged() {
+                            a.step(&problem, &mut st, &mut rng).expect("valid settings");
+                        }
+                        states.push((st, rng));
+                    }
+                    let spent: usize = states.iter().map(|(s, _)| s.evaluations()).sum();
+                    let key = |s: &delta_pid::swarm_opt::AnyState| {
+                        (s.best_violation(), s.best_objective())
+                    };
+                    let (mut st, mut rng) = states
+                        .into_iter()
+                        .min_by(|x, y| key(&x.0).partial_cmp(&key(&y.0)).expect("no NaN"))
+                        .expect("K >= 1");
+                    let others = spent - st.evaluations();
+                    while st.evaluations() + others < part + (k - 1) * b && !st.is_converged() {
+                        a.step(&problem, &mut st, &mut rng).expect("valid settings");
+                    }
+                    Report {
+                        x: st.best_position().to_vec(),
+                        objective: st.best_objective(),
+                        constraints: st.best_constraints().to_vec(),
+                        violation: st.best_violation(),
+                        feasible: st.best_is_feasible(),
+                        evaluations: st.evaluations() + others,
+                        generations: st.generation(),
+                        termination: Termination::Converged,
+                        history: Vec::new(),
+                        polish: None,
+                    }
+                } else if let Some((first, ref second)) = handoff {
                     let (r1, st) = Runner::new(&problem, a)
                         .seed(seed + 1000 * r)
                         .unlimited_generations()
@@ -271,4 +352,59 @@ fn main() {
             evaluations[evaluations.len() / 2],
         );
     }
+}
+
+/// `n` points of a Latin hypercube in `bounds`, row-major: in each variable every one of `n`
+/// equal strata holds one point, uniformly placed in it (McKay, Beckman & Conover 1979).
+fn latin_hypercube(bounds: &[(f64, f64)], n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    use delta_pid::swarm_opt::rand::{Rng, seq::SliceRandom};
+    let d = bounds.len();
+    let mut x = vec![0.0; n * d];
+    let mut strata: Vec<usize> = (0..n).collect();
+    for (j, &(lo, hi)) in bounds.iter().enumerate() {
+        strata.shuffle(rng);
+        for (i, &k) in strata.iter().enumerate() {
+            let u = (k as f64 + rng.random::<f64>()) / n as f64;
+            x[i * d + j] = (lo + u * (hi - lo)).clamp(lo, hi);
+        }
+    }
+    x
+}
+
+/// Opposition-based initialisation (S. Rahnamayan, H. R. Tizhoosh, M. M. A. Salama, IEEE TEC
+/// 12(1), 2008, Algorithm 1's initialisation): `n` uniform points and their opposites
+/// `lo + hi − x`, the `n` best of the `2n` (Deb's rules: violation, then cost) kept.
+fn opposition_start<P: Problem>(problem: &P, n: usize, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    use delta_pid::swarm_opt::rand::Rng;
+    let bounds = problem.bounds();
+    let d = bounds.len();
+    let mut points = Vec::with_capacity(2 * n);
+    for _ in 0..n {
+        let x: Vec<f64> = bounds
+            .iter()
+            .map(|&(lo, hi)| lo + rng.random::<f64>() * (hi - lo))
+            .collect();
+        let o = x
+            .iter()
+            .zip(bounds)
+            .map(|(&x, &(lo, hi))| lo + hi - x)
+            .collect();
+        points.push(x);
+        points.push(o);
+    }
+    let mut g = vec![0.0; problem.num_constraints()];
+    let mut scored: Vec<(f64, f64, Vec<f64>)> = points
+        .into_iter()
+        .map(|x| {
+            let f = problem.evaluate(&x, &mut g);
+            let v: f64 = g.iter().map(|&g| g.max(0.0)).sum();
+            (v, f, x)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut starts = Vec::with_capacity(n * d);
+    for (_, _, x) in scored.into_iter().take(n) {
+        starts.extend(x);
+    }
+    starts
 }
