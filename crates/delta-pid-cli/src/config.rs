@@ -207,7 +207,9 @@ impl RobotConfig {
 /// cr, strategy), likewise `[optimizer.pso]`, `[optimizer.de]`, and `[optimizer.nelder_mead]`;
 /// beyond the paper `[optimizer.jde]` (population, tau1, tau2, f_lower, f_upper, f_initial,
 /// cr_initial, boundary, constraints), `[optimizer.lshade]` (population, memory_size, p,
-/// archive_rate, max_evaluations, constraints) and `[optimizer.cmaes]` (population, sigma,
+/// archive_rate, max_evaluations, constraints, variant: `"lshade"`, the default, or `"jso"`,
+/// which changes the rules only: give jSO's `memory_size = 5`, `archive_rate = 1.0` and `p`
+/// too, see swarm-opt's README on eq. 29) and `[optimizer.cmaes]` (population, sigma,
 /// restarts, active, eigen_schedule: `"lazy"`, the default, or `"tutorial"`).
 /// Boundary handling: `"clamp"`, `"reflect"` or `"resample"`; constraint handling: `"deb"` or
 /// `{ resample = { max_retries = 20 } }` (the paper's steps 2, 6, 13); DE strategy:
@@ -1353,6 +1355,21 @@ mod tests {
         ] {
             assert!(Config::from_toml_str(bad).is_err(), "{bad}");
         }
+    }
+
+    /// `variant = "jso"` with jSO's settings is swarm-opt's `Lshade::JSO`.
+    #[test]
+    fn lshade_section_takes_the_jso_variant() {
+        let c = Config::from_toml_str(
+            "[optimizer.lshade]\nvariant = \"jso\"\nmemory_size = 5\narchive_rate = 1.0\np = 0.5\n",
+        )
+        .unwrap();
+        let jso = Lshade::JSO.with_p(0.5).unwrap();
+        assert_eq!(
+            c.optimizer.settings_of(Lshade::default().into()),
+            jso.into()
+        );
+        assert!(Config::from_toml_str("[optimizer.lshade]\nvariant = \"shade\"\n").is_err());
     }
 
     #[test]

@@ -23,7 +23,11 @@ use crate::limits::Name;
 pub(crate) struct TuneArgs {
     /// Optimizer: pso-de (the paper's hybrid), pso, de, nelder-mead, or beyond the paper jde,
     /// lshade or cmaes, with the config's settings for it (`[optimizer.pso_de]`,
-    /// `[optimizer.jde]`, ...; default: the config's `optimizer.algorithm`, pso-de).
+    /// `[optimizer.jde]`, ...; default: the config's `optimizer.algorithm`, pso-de). jSO is
+    /// lshade with `variant = "jso"`, `memory_size = 5`, `archive_rate = 1.0` and `p` in
+    /// `[optimizer.lshade]`; with `p = 0.5` and --scale log it is the best at the paper's budget
+    /// (eq. 29 within 1 % of the optimum: 287 of 300 held-out seeds, 1 232 of 1 300 with a
+    /// further 1 000; L-SHADE 1 031; swarm-opt's README).
     #[arg(long, value_parser = parse_algorithm)]
     pub(crate) algorithm: Option<AnyAlgorithm>,
     /// Seed of the ChaCha8 generator (same seed, same result).
