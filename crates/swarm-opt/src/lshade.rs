@@ -489,8 +489,12 @@ fn lehmer(x: &[f64], w: &[f64]) -> f64 {
 impl Algorithm for Lshade {
     type State = LshadeState;
 
+    /// `"L-SHADE"`, or `"jSO"` for that variant.
     fn name(&self) -> &'static str {
-        "L-SHADE"
+        match self.variant {
+            LshadeVariant::Lshade => "L-SHADE",
+            LshadeVariant::Jso => "jSO",
+        }
     }
 
     fn init<P: Problem + ?Sized, R: Rng + ?Sized>(

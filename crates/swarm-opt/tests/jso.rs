@@ -12,6 +12,7 @@ use swarm_opt::{Algorithm, Lshade, LshadeVariant, Runner, State, Termination};
 fn jso_settings_are_the_papers() {
     let j = Lshade::JSO;
     assert_eq!(j.variant(), LshadeVariant::Jso);
+    assert_eq!((j.name(), Lshade::default().name()), ("jSO", "L-SHADE"));
     assert_eq!((j.memory_size(), j.p(), j.archive_rate()), (5, 0.25, 1.0));
     assert_eq!(j.initial_population(3), 48);
     assert_eq!(j.initial_population(10), 182);
