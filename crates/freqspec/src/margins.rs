@@ -27,7 +27,7 @@
 use crate::analysis::{Crossing, FrequencyGrid, Peak, brent_max, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability};
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::PI;
 use num_complex::Complex64;
 
 /// Options of [`all_margins`].
@@ -295,14 +295,19 @@ impl MarginWorkspace {
 /// |S|, |T| and |(1 − L)/(1 + L)| from L.
 #[inline]
 fn peak_quantities(l: Complex64) -> [f64; 3] {
-    let dn = fast_norm(1.0 + l);
+    peak_quantities_with(l, fast_norm(1.0 + l))
+}
+
+/// [`peak_quantities`] given |1 + L| = `dn` (`fast_norm(1.0 + l)`).
+#[inline]
+fn peak_quantities_with(l: Complex64, dn: f64) -> [f64; 3] {
     [1.0 / dn, fast_norm(l) / dn, fast_norm(1.0 - l) / dn]
 }
 
 /// |z| by √(re² + im²) (no `hypot`), falling back to [`Complex64::norm`] where the square
 /// under- or overflows.
 #[inline]
-pub(crate) fn fast_norm(z: Complex64) -> f64 {
+fn fast_norm(z: Complex64) -> f64 {
     let s = z.norm_sqr();
     if s.is_finite() && s > 1e-280 {
         s.sqrt()
@@ -323,6 +328,8 @@ pub(crate) struct GridSample {
     pub(crate) has_phase: bool,
     /// |S|, |T|, |(1 − L)/(1 + L)|.
     pub(crate) peaks: [f64; 3],
+    /// |1 + L| (`fast_norm`), the distance of the Nyquist curve to −1.
+    pub(crate) dist: f64,
     /// `phase` was derived from the neighbours' (see `fill_phases`), not evaluated.
     pub(crate) derived: bool,
 }
@@ -384,6 +391,7 @@ fn sample<L: FrequencyResponse + ?Sized>(
                 omega: w,
             });
         }
+        let dist = fast_norm(1.0 + v);
         items.push(GridSample {
             u,
             w,
@@ -391,7 +399,8 @@ fn sample<L: FrequencyResponse + ?Sized>(
             mag: fast_norm(v),
             phase: 0.0,
             has_phase: false,
-            peaks: peak_quantities(v),
+            peaks: peak_quantities_with(v, dist),
+            dist,
             derived: false,
         });
         Ok(())
@@ -470,20 +479,11 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
     fill_phases(l, s, floor);
     let level = |x: &GridSample| (x.phase + PI) / (2.0 * PI);
-    // A derived phase is evaluated wherever its pair of steps holds a crossing level (by the
-    // evaluated ends or by the derived middle) or it lies within 1e-7 of a level (it differs
+    // A step whose levels differ, or with a derived phase within 1e-7 of a level (it differs
     // from the evaluated phase by rounding, and by the error of the roots a rational factor's
-    // phase is computed from), so that the search below sees evaluated phases at every crossing.
-    for m in 1..s.len().saturating_sub(1) {
-        if s[m].derived {
-            let (a, b, c) = (level(&s[m - 1]), level(&s[m]), level(&s[m + 1]));
-            let (ka, kb, kc) = (a.floor() as i64, b.floor() as i64, c.floor() as i64);
-            if ka != kc || ka != kb || (b - b.round()).abs() < 1e-7 {
-                s[m].exact_phase(l);
-            }
-        }
-    }
-    let near = |x: &GridSample| x.derived && (level(x) - level(x).round()).abs() < 1e-7;
+    // phase is computed from), gets its phases evaluated before the search below, so that it
+    // sees evaluated phases at every crossing of the evaluated phase.
+    let near = |x: &GridSample| x.derived && near_integer(level(x), 1e-7);
     for i in 1..s.len() {
         if s[i - 1].mag < floor && s[i].mag < floor {
             continue;
@@ -497,8 +497,8 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
                 });
             }
         }
-        let (ka, kb) = (level(&s[i - 1]).floor(), level(&s[i]).floor());
-        if ka.to_bits() == kb.to_bits() && !near(&s[i - 1]) && !near(&s[i]) {
+        let (ka, kb) = (fast_floor(level(&s[i - 1])), fast_floor(level(&s[i])));
+        if ka == kb && !near(&s[i - 1]) && !near(&s[i]) {
             continue;
         }
         // A crossing (or possibly one): refine from evaluated phases, as the grid's search.
@@ -512,7 +512,7 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
         }
         let (ua, ub) = (s[i - 1].u, s[i].u);
         let (qa, qb) = (level(&s[i - 1]), level(&s[i]));
-        let (ka, kb) = (qa.floor() as i64, qb.floor() as i64);
+        let (ka, kb) = (fast_floor(qa) as i64, fast_floor(qb) as i64);
         if ka == kb {
             continue;
         }
@@ -537,19 +537,55 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     Ok(())
 }
 
+/// `x.floor()` without the library call (the x86-64 baseline has no rounding instruction, and
+/// the phase-crossover search floors every sample's level): exact for |x| < 2⁵², where the
+/// truncation `x as i64` is; the library otherwise. (−0.0 comes out as +0.0; a level
+/// (φ + π)/2π is never −0.0.)
+#[inline]
+fn fast_floor(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x.floor()
+    }
+}
+
+/// |x − round(x)| < `tol` (for `tol` < 0.5), without the library's `round`.
+#[inline]
+fn near_integer(x: f64, tol: f64) -> bool {
+    let f = fast_floor(x);
+    x - f < tol || f + 1.0 - x < tol
+}
+
+/// Longest run of samples whose phases [`fill_phases`] derives between two evaluated ones.
+const PHASE_CHAIN: usize = 8;
+
+/// How far (rad) the phase derived along a chain may end from the evaluated one: the derived
+/// phases are kept only when they agree with the evaluation at the chain's end to this (a turn
+/// of the phase missed by the principal arguments would show as a multiple of 2π), well inside
+/// the 1e-7 (of a turn) of `phase_crossovers`' re-evaluation next to a crossing level.
+const PHASE_CHAIN_TOLERANCE: f64 = 1e-7;
+
 /// The continuous phase at every sample a phase-crossover search needs (next to a step where
-/// |L| ≥ `floor`), evaluating it at every other sample only: where the evaluated phases at
-/// samples k and k + 2 differ by at most π/2 and L turns by less than π/2 in each of the two
-/// steps (Re(L_{k+1}·conj L_k) > 0 and Re(L_{k+2}·conj L_{k+1}) > 0), the phase at k + 1 is
-/// φ_k + arg(L_{k+1}·conj L_k) — exact unless the phase turns a full circle forward and back
-/// within the two steps (the grid's own assumption, one step finer). Samples next to a crossing
-/// get their phase evaluated before refinement (`phase_crossovers`). Evaluation failures are
-/// left to the callers' checks.
+/// |L| ≥ `floor`), evaluating it only at the ends of chains of up to [`PHASE_CHAIN`] steps:
+/// inside a chain, where L turns by less than π/2 in every step (Re(L_{k+1}·conj L_k) > 0), the
+/// phase at k + 1 is φ_k + arg(L_{k+1}·conj L_k) (one `atan` of the ratio instead of the
+/// loop's phase); the chain's derived phases are kept only if the one at its end agrees with the
+/// evaluated phase there to [`PHASE_CHAIN_TOLERANCE`], otherwise the chain is halved at an
+/// evaluated middle sample and each half checked in the same way (`settle_chain`). This is
+/// exact unless the phase turns a full circle forward and back within the chain (the grid's own
+/// assumption, a few steps wider). Samples next to a crossing get their phase evaluated before
+/// refinement (`phase_crossovers`). Evaluation failures are left to the callers' checks.
 fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor: f64) {
     let n = s.len();
-    let step_needed = |s: &[GridSample], i: usize| !(s[i].mag < floor && s[i + 1].mag < floor);
+    if n < 2 {
+        return;
+    }
+    let low = |x: &GridSample| x.mag < floor;
+    // Next to a step with |L| ≥ floor at one end.
     let needed = |s: &[GridSample], k: usize| {
-        (k > 0 && step_needed(s, k - 1)) || (k + 1 < n && step_needed(s, k))
+        !low(&s[k]) || (k > 0 && !low(&s[k - 1])) || (k + 1 < n && !low(&s[k + 1]))
     };
     let mut k = 0;
     while k < n {
@@ -557,22 +593,54 @@ fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor
             k += 1;
             continue;
         }
-        s[k].phase_of(l);
-        if k + 2 < n && !s[k + 1].has_phase && needed(s, k + 1) && needed(s, k + 2) {
-            let (a, b) = (s[k].phase, s[k + 2].phase_of(l));
-            let r1 = s[k + 1].l * s[k].l.conj();
-            let r2 = s[k + 2].l * s[k + 1].l.conj();
-            if r1.re > 0.0 && r2.re > 0.0 && (b - a).abs() <= FRAC_PI_2 {
-                let m = &mut s[k + 1];
-                m.phase = a + r1.arg();
-                m.has_phase = true;
-                m.derived = true;
+        let start = s[k].phase_of(l);
+        // Derive forward from k while the steps are resolved, up to the chain's length.
+        let (mut j, mut acc) = (k, start);
+        let last = (k + PHASE_CHAIN).min(n - 1);
+        while j < last && !s[j + 1].has_phase && needed(s, j + 1) {
+            let r = s[j + 1].l * s[j].l.conj();
+            if !(r.re > 0.0 && r.re.is_finite() && r.im.is_finite()) {
+                break;
             }
-            k += 2;
+            acc += (r.im / r.re).atan();
+            s[j + 1].phase = acc;
+            j += 1;
+        }
+        if j > k {
+            // The chain's end evaluated: it checks the chain and is the next chain's start.
+            s[j].phase_of(l);
+            settle_chain(l, &mut s[k..=j], acc);
+            k = j;
         } else {
             k += 1;
         }
     }
+}
+
+/// Keeps the derived phases inside the chain `c` (its ends evaluated, its inside derived from
+/// `c[0]`, `derived_end` the phase derived for its last sample) if the derived end agrees with
+/// the evaluated one to [`PHASE_CHAIN_TOLERANCE`]; otherwise evaluates the middle sample and
+/// settles the two halves (the second's derived phases moved onto the evaluated middle).
+fn settle_chain<L: FrequencyResponse + ?Sized>(l: &L, c: &mut [GridSample], derived_end: f64) {
+    let last = c.len() - 1;
+    if last < 2 {
+        return;
+    }
+    if (c[last].phase - derived_end).abs() <= PHASE_CHAIN_TOLERANCE {
+        for x in &mut c[1..last] {
+            x.has_phase = true;
+            x.derived = true;
+        }
+        return;
+    }
+    let mid = last / 2;
+    let derived_mid = c[mid].phase;
+    let shift = c[mid].phase_of(l) - derived_mid;
+    settle_chain(l, &mut c[..=mid], derived_mid);
+    for x in &mut c[mid + 1..last] {
+        x.phase += shift;
+    }
+    settle_chain(l, &mut c[mid..], derived_end + shift);
 }
 
 /// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs); also refined from

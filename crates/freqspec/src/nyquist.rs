@@ -33,7 +33,7 @@
 use crate::analysis::FrequencyGrid;
 use crate::delay::{Delay, DelayedPlant};
 use crate::error::{FreqSpecError, Result};
-use crate::margins::{GridSample, GridSamples, fast_norm};
+use crate::margins::{GridSample, GridSamples};
 use crate::response::{
     ClosedLoopStability, DoubleIntegrator, FrequencyResponse, Series, Stability,
 };
@@ -253,7 +253,9 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
         })
     }
 
-    /// A sample the analysis has already taken (its phase computed here if needed, and kept).
+    /// A sample the analysis has already taken (its phase computed here if needed, and kept;
+    /// |1 + L| as the analysis computed it).
+    #[inline(always)]
     fn grid_sample(&mut self, gs: &mut GridSample) -> Result<Sample> {
         let f = 1.0 + gs.l;
         let big = gs.mag >= 1.0;
@@ -266,7 +268,7 @@ impl<L: FrequencyResponse + ?Sized> Walker<'_, L> {
                 omega: gs.w,
             });
         }
-        let d = fast_norm(f);
+        let d = gs.dist;
         self.min_dist = self.min_dist.min(d);
         if d <= 1e-12 {
             self.marginal = true;
@@ -543,25 +545,26 @@ pub(crate) fn nyquist_sampled<L: FrequencyResponse + OpenLoopPoles + ?Sized>(
     // branch cut (the negative real axis, where a step of at most π/4 has Re(1 + L) < 0 at both
     // ends), so a run costs one argument at each end instead of one per step. In the tail
     // (|L| < 1), 1 + L stays in the right half plane and never crosses the cut.
-    let mut run: Option<(Sample, i32)> = None;
+    // The run: 1 + L at its first sample, and its crossings of the branch cut.
+    let mut run: Option<(Complex64, i32)> = None;
     let upper = |f: Complex64| !f.im.is_sign_negative();
     for gs in rest {
         let s = walker.grid_sample(gs)?;
         if walker.resolved_step(&prev, &s) {
-            let (_, wraps) = run.get_or_insert((prev, 0));
+            let (_, wraps) = run.get_or_insert((prev.f, 0));
             if prev.f.re + s.f.re < 0.0 && upper(prev.f) != upper(s.f) {
                 *wraps += if upper(prev.f) { 1 } else { -1 };
             }
         } else {
             if let Some((from, wraps)) = run.take() {
-                total += prev.f.arg() - from.f.arg() + 2.0 * PI * f64::from(wraps);
+                total += prev.f.arg() - from.arg() + 2.0 * PI * f64::from(wraps);
             }
             total += walker.increment(prev, s, MAX_DEPTH)?;
         }
         prev = s;
     }
     if let Some((from, wraps)) = run {
-        total += prev.f.arg() - from.f.arg() + 2.0 * PI * f64::from(wraps);
+        total += prev.f.arg() - from.arg() + 2.0 * PI * f64::from(wraps);
     }
     // Close through the right half plane (|L| < 1 beyond the grid).
     total -= prev.f.arg();
