@@ -309,7 +309,8 @@ fn peak_quantities_with(l: Complex64, dn: f64) -> [f64; 3] {
 #[inline]
 fn fast_norm(z: Complex64) -> f64 {
     let s = z.norm_sqr();
-    if s.is_finite() && s > 1e-280 {
+    // Finite and above 1e-280 (NaN fails both comparisons).
+    if s > 1e-280 && s < f64::INFINITY {
         s.sqrt()
     } else {
         z.norm()
@@ -483,9 +484,16 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     // from the evaluated phase by rounding, and by the error of the roots a rational factor's
     // phase is computed from), gets its phases evaluated before the search below, so that it
     // sees evaluated phases at every crossing of the evaluated phase.
-    let near = |x: &GridSample| x.derived && near_integer(level(x), 1e-7);
+    // A sample's level index and whether it is a derived phase near a level.
+    let info = |x: &GridSample| {
+        let q = level(x);
+        (fast_floor(q), x.derived && near_integer(q, 1e-7))
+    };
+    // `info` of s[i − 1] from the previous step, if its phase has not changed since.
+    let mut carried = None;
     for i in 1..s.len() {
         if s[i - 1].mag < floor && s[i].mag < floor {
+            carried = None;
             continue;
         }
         for j in [i - 1, i] {
@@ -497,10 +505,13 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
                 });
             }
         }
-        let (ka, kb) = (fast_floor(level(&s[i - 1])), fast_floor(level(&s[i])));
-        if ka == kb && !near(&s[i - 1]) && !near(&s[i]) {
+        let (ka, near_a) = carried.unwrap_or_else(|| info(&s[i - 1]));
+        let (kb, near_b) = info(&s[i]);
+        carried = Some((kb, near_b));
+        if ka == kb && !near_a && !near_b {
             continue;
         }
+        carried = None;
         // A crossing (or possibly one): refine from evaluated phases, as the grid's search.
         for j in [i - 1, i] {
             if s[j].exact_phase(l).is_nan() {
@@ -559,7 +570,7 @@ fn near_integer(x: f64, tol: f64) -> bool {
 }
 
 /// Longest run of samples whose phases [`fill_phases`] derives between two evaluated ones.
-const PHASE_CHAIN: usize = 8;
+const PHASE_CHAIN: usize = 16;
 
 /// How far (rad) the phase derived along a chain may end from the evaluated one: the derived
 /// phases are kept only when they agree with the evaluation at the chain's end to this (a turn
@@ -653,55 +664,64 @@ fn peaks<L: FrequencyResponse + ?Sized>(
     phase_crossovers: &[Crossing],
 ) -> [Peak; 3] {
     let n = samples.len();
-    let mut out = [Peak {
-        omega: 0.0,
-        magnitude: 0.0,
-    }; 3];
-    for (k, peak) in out.iter_mut().enumerate() {
-        let mut best = (samples[0].u, samples[0].peaks[k]);
-        for s in samples {
-            if s.peaks[k] > best.1 {
-                best = (s.u, s.peaks[k]);
+    let f = |k: usize| move |u: f64| peak_quantities(l.response(u.exp()))[k];
+    // The largest sample of each quantity (the first, on ties).
+    let mut best = [0, 1, 2].map(|k| (samples[0].u, samples[0].peaks[k]));
+    for s in samples {
+        for (k, b) in best.iter_mut().enumerate() {
+            if s.peaks[k] > b.1 {
+                *b = (s.u, s.peaks[k]);
             }
         }
-        let threshold = best.1 * 0.98;
-        let f = |u: f64| peak_quantities(l.response(u.exp()))[k];
-        let mut refined = best;
-        // Grid-local maxima within 2 % of the largest sample, refined by Brent's method.
-        let (mut left, mut v) = (f64::NEG_INFINITY, samples[0].peaks[k]);
-        for i in 0..n {
+    }
+    let threshold = best.map(|b| b.1 * 0.98);
+    let mut refined = best;
+    // Grid-local maxima within 2 % of the largest sample, refined by Brent's method.
+    for i in 0..n {
+        for k in 0..3 {
+            let v = samples[i].peaks[k];
+            if !(v >= threshold[k]) {
+                continue;
+            }
+            let left = if i > 0 {
+                samples[i - 1].peaks[k]
+            } else {
+                f64::NEG_INFINITY
+            };
             let right = if i + 1 < n {
                 samples[i + 1].peaks[k]
             } else {
                 f64::NEG_INFINITY
             };
-            if v >= threshold && v >= left && v >= right {
+            if v >= left && v >= right {
                 let a = samples[i.saturating_sub(1)].u;
                 let b = samples[(i + 1).min(n - 1)].u;
-                let (u, m) = brent_max(f, a, b, samples[i].u, v);
-                if m > refined.1 {
-                    refined = (u, m);
+                let (u, m) = brent_max(f(k), a, b, samples[i].u, v);
+                if m > refined[k].1 {
+                    refined[k] = (u, m);
                 }
             }
-            (left, v) = (v, right);
         }
-        for c in phase_crossovers {
-            let u0 = c.omega.ln();
-            let v0 = f(u0);
-            if v0 > refined.1 {
+    }
+    // From each phase crossover (L evaluated there once for the three quantities).
+    for c in phase_crossovers {
+        let u0 = c.omega.ln();
+        let at = peak_quantities(l.response(u0.exp()));
+        for (k, r) in refined.iter_mut().enumerate() {
+            let v0 = at[k];
+            if v0 > r.1 {
                 let j = samples.partition_point(|s| s.u < u0);
                 let a = samples[j.saturating_sub(1).min(n - 1)].u.min(u0);
                 let b = samples[j.min(n - 1)].u.max(u0);
-                let (u, m) = brent_max(f, a, b, u0, v0);
-                refined = if m > v0 { (u, m) } else { (u0, v0) };
+                let (u, m) = brent_max(f(k), a, b, u0, v0);
+                *r = if m > v0 { (u, m) } else { (u0, v0) };
             }
         }
-        *peak = Peak {
-            omega: refined.0.exp(),
-            magnitude: refined.1,
-        };
     }
-    out
+    refined.map(|(u, m)| Peak {
+        omega: u.exp(),
+        magnitude: m,
+    })
 }
 
 #[cfg(test)]
