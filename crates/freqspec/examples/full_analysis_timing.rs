@@ -10,14 +10,15 @@
 //! ```
 //!
 //! `all_margins`: the full analysis of a PID on 1/(s + 1)³ e^{−0.5 s} over the default grid;
-//! `general`: the general path of Eq. 32 (`LoopSpec::evaluate`); `fast`: the Eq. 29 fast path;
+//! `workspace`: the same into one reused [`freqspec::MarginWorkspace`]; `general`: the general path of Eq. 32 (`LoopSpec::evaluate`); `fast`: the Eq. 29 fast path;
 //! `step_ref`, `step_load`, `step_pade6`: the step benchmark's responses with metrics (a PID
 //! (s² + 2s + 1)/(0.05 s² + s) on 1/(s + 1)³, reference and load step, and the reference step
 //! with the 0.5 s delay as Padé(6)). Subtract a run with N = 0 (the set-up) for per-call counts.
 
 use freqspec::{
-    DoubleIntegrator, FrequencyGrid, LoopSpec, MarginOptions, ParallelPid, PidLoop, Series,
-    StandardPid, StepOptions, TransferFunction, all_margins, load_disturbance_step, reference_step,
+    DoubleIntegrator, FrequencyGrid, LoopSpec, MarginOptions, MarginWorkspace, ParallelPid,
+    PidLoop, Series, StandardPid, StepOptions, TransferFunction, all_margins,
+    load_disturbance_step, reference_step,
 };
 use std::hint::black_box;
 
@@ -27,7 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         [_, w, n] => (w.as_str(), n.parse::<usize>()?),
         _ => {
             return Err(
-                "usage: full_analysis_timing all_margins|general|fast|step_ref|step_load|step_pade6 N"
+                "usage: full_analysis_timing all_margins|workspace|general|fast|step_ref|step_load|step_pade6 N"
                     .into(),
             );
         }
@@ -46,11 +47,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let step_pid = TransferFunction::new(&[1.0, 2.0, 1.0], &[0.05, 1.0, 0.0])?;
     let pade6 = third.with_pade_delay(0.5, 6)?;
     let step = StepOptions::new();
+    let mut ws = MarginWorkspace::new();
     let start = std::time::Instant::now();
     let mut acc = 0.0;
     for _ in 0..n {
         acc += match what {
             "all_margins" => all_margins(black_box(&delayed), &grid, opts)?.ms.magnitude,
+            "workspace" => ws.analyze(black_box(&delayed), &grid, opts)?.ms.magnitude,
             "general" => spec.evaluate(black_box(&general))?.cost,
             "fast" => spec.evaluate_pid_loop(black_box(&fast))?.cost,
             "step_ref" => {

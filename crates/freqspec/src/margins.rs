@@ -374,17 +374,15 @@ impl GridSamples {
     }
 }
 
-/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once, into `out`.
+/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once, into `out`. When `out`
+/// holds the samples of an analysis on the same grid, their ln ω and ω (the same bits) are
+/// reused instead of walking the grid again.
 fn sample<L: FrequencyResponse + ?Sized>(
     l: &L,
     grid: &FrequencyGrid,
     out: &mut GridSamples,
 ) -> Result<()> {
-    out.grid = None;
-    out.items.clear();
-    let items = &mut out.items;
-    let mut push = |u: f64| -> Result<()> {
-        let w = u.exp();
+    let evaluate = |u: f64, w: f64| -> Result<GridSample> {
         let v = l.response(w);
         if v.re.is_nan() || v.im.is_nan() {
             return Err(FreqSpecError::NonFinite {
@@ -393,7 +391,7 @@ fn sample<L: FrequencyResponse + ?Sized>(
             });
         }
         let dist = fast_norm(1.0 + v);
-        items.push(GridSample {
+        Ok(GridSample {
             u,
             w,
             l: v,
@@ -403,7 +401,23 @@ fn sample<L: FrequencyResponse + ?Sized>(
             peaks: peak_quantities_with(v, dist),
             dist,
             derived: false,
-        });
+        })
+    };
+    if out.grid.as_ref() == Some(grid) {
+        out.grid = None;
+        for x in &mut out.items {
+            *x = evaluate(x.u, x.w)?;
+        }
+        out.grid = Some(*grid);
+        return Ok(());
+    }
+    out.grid = None;
+    out.items.clear();
+    out.items
+        .reserve(grid.steps(grid.omega_min(), grid.omega_max()) + 1);
+    let items = &mut out.items;
+    let mut push = |u: f64| -> Result<()> {
+        items.push(evaluate(u, u.exp())?);
         Ok(())
     };
     push(grid.omega_min().ln())?;
