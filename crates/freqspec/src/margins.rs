@@ -14,9 +14,10 @@
 //! method of [`crate::analysis`] (the same crossings, bit for bit, tested) but without a
 //! capacity (a delayed loop has infinitely many phase crossovers: those where |L| stays below
 //! [`MarginOptions::magnitude_floor`] over a grid step are not listed — their gain margins are
-//! larger than 1/floor); the continuous phase is evaluated at every other sample and derived at
-//! the others from the neighbours' where both steps turn by less than π/2 (`fill_phases`), and
-//! evaluated wherever a crossing level is near. The peaks are taken from the same samples:
+//! larger than 1/floor); the continuous phase is evaluated at the ends of chains of up to 16
+//! grid steps and derived inside them from the arguments of the ratios of successive samples,
+//! where every step turns by less than π/2 and the chain's derived end agrees with the
+//! evaluated one (`fill_phases`), and evaluated wherever a crossing level is near. The peaks are taken from the same samples:
 //! every grid-local maximum within 2 % of the largest sample is refined by Brent's method in
 //! ln ω (so the many near-equal ripples of a delayed loop's tail are not each refined; a peak
 //! narrower than a grid step whose samples are more than 2 % below the largest can be missed —
@@ -522,7 +523,7 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
         let (ka, near_a) = carried.unwrap_or_else(|| info(&s[i - 1]));
         let (kb, near_b) = info(&s[i]);
         carried = Some((kb, near_b));
-        if ka == kb && !near_a && !near_b {
+        if ka.to_bits() == kb.to_bits() && !near_a && !near_b {
             continue;
         }
         carried = None;
@@ -694,25 +695,24 @@ fn peaks<L: FrequencyResponse + ?Sized>(
     for i in 0..n {
         for k in 0..3 {
             let v = samples[i].peaks[k];
-            if !(v >= threshold[k]) {
-                continue;
-            }
-            let left = if i > 0 {
-                samples[i - 1].peaks[k]
-            } else {
-                f64::NEG_INFINITY
-            };
-            let right = if i + 1 < n {
-                samples[i + 1].peaks[k]
-            } else {
-                f64::NEG_INFINITY
-            };
-            if v >= left && v >= right {
-                let a = samples[i.saturating_sub(1)].u;
-                let b = samples[(i + 1).min(n - 1)].u;
-                let (u, m) = brent_max(f(k), a, b, samples[i].u, v);
-                if m > refined[k].1 {
-                    refined[k] = (u, m);
+            if v >= threshold[k] {
+                let left = if i > 0 {
+                    samples[i - 1].peaks[k]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                let right = if i + 1 < n {
+                    samples[i + 1].peaks[k]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                if v >= left && v >= right {
+                    let a = samples[i.saturating_sub(1)].u;
+                    let b = samples[(i + 1).min(n - 1)].u;
+                    let (u, m) = brent_max(f(k), a, b, samples[i].u, v);
+                    if m > refined[k].1 {
+                        refined[k] = (u, m);
+                    }
                 }
             }
         }
@@ -813,8 +813,9 @@ mod tests {
 
     #[test]
     fn derived_phases_are_the_evaluated_ones() {
-        // Every other sample's phase is derived from its neighbours' (fill_phases): it equals
-        // the evaluated phase, on loops with lags, resonances, integrators and delays.
+        // Most samples' phases are derived along chains from the evaluated ones at the chains'
+        // ends (fill_phases): they equal the evaluated phase, on loops with lags, resonances,
+        // integrators and delays.
         let pid = crate::ParallelPid::new(1.2, 0.45, 0.6, 0.06).unwrap();
         // Simple poles and zeros: the evaluated phase (a sum over the roots) is then accurate to
         // rounding. (With a multiple root, e.g. (s + 1)³, the computed roots carry an error
