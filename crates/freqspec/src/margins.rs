@@ -14,9 +14,10 @@
 //! method of [`crate::analysis`] (the same crossings, bit for bit, tested) but without a
 //! capacity (a delayed loop has infinitely many phase crossovers: those where |L| stays below
 //! [`MarginOptions::magnitude_floor`] over a grid step are not listed — their gain margins are
-//! larger than 1/floor); the continuous phase is evaluated at every other sample and derived at
-//! the others from the neighbours' where both steps turn by less than π/2 (`fill_phases`), and
-//! evaluated wherever a crossing level is near. The peaks are taken from the same samples:
+//! larger than 1/floor); the continuous phase is evaluated at the ends of chains of up to 16
+//! grid steps and derived inside them from the arguments of the ratios of successive samples,
+//! where every step turns by less than π/2 and the chain's derived end agrees with the
+//! evaluated one (`fill_phases`), and evaluated wherever a crossing level is near. The peaks are taken from the same samples:
 //! every grid-local maximum within 2 % of the largest sample is refined by Brent's method in
 //! ln ω (so the many near-equal ripples of a delayed loop's tail are not each refined; a peak
 //! narrower than a grid step whose samples are more than 2 % below the largest can be missed —
@@ -27,7 +28,7 @@
 use crate::analysis::{Crossing, FrequencyGrid, Peak, brent_max, golden_max, illinois};
 use crate::error::{FreqSpecError, Result};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability};
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::PI;
 use num_complex::Complex64;
 
 /// Options of [`all_margins`].
@@ -295,16 +296,22 @@ impl MarginWorkspace {
 /// |S|, |T| and |(1 − L)/(1 + L)| from L.
 #[inline]
 fn peak_quantities(l: Complex64) -> [f64; 3] {
-    let dn = fast_norm(1.0 + l);
+    peak_quantities_with(l, fast_norm(1.0 + l))
+}
+
+/// [`peak_quantities`] given |1 + L| = `dn` (`fast_norm(1.0 + l)`).
+#[inline]
+fn peak_quantities_with(l: Complex64, dn: f64) -> [f64; 3] {
     [1.0 / dn, fast_norm(l) / dn, fast_norm(1.0 - l) / dn]
 }
 
 /// |z| by √(re² + im²) (no `hypot`), falling back to [`Complex64::norm`] where the square
 /// under- or overflows.
 #[inline]
-pub(crate) fn fast_norm(z: Complex64) -> f64 {
+fn fast_norm(z: Complex64) -> f64 {
     let s = z.norm_sqr();
-    if s.is_finite() && s > 1e-280 {
+    // Finite and above 1e-280 (NaN fails both comparisons).
+    if s > 1e-280 && s < f64::INFINITY {
         s.sqrt()
     } else {
         z.norm()
@@ -323,6 +330,8 @@ pub(crate) struct GridSample {
     pub(crate) has_phase: bool,
     /// |S|, |T|, |(1 − L)/(1 + L)|.
     pub(crate) peaks: [f64; 3],
+    /// |1 + L| (`fast_norm`), the distance of the Nyquist curve to −1.
+    pub(crate) dist: f64,
     /// `phase` was derived from the neighbours' (see `fill_phases`), not evaluated.
     pub(crate) derived: bool,
 }
@@ -366,17 +375,15 @@ impl GridSamples {
     }
 }
 
-/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once, into `out`.
+/// L on every grid point (the points of [`FrequencyGrid`]'s walk), once, into `out`. When `out`
+/// holds the samples of an analysis on the same grid, their ln ω and ω (the same bits) are
+/// reused instead of walking the grid again.
 fn sample<L: FrequencyResponse + ?Sized>(
     l: &L,
     grid: &FrequencyGrid,
     out: &mut GridSamples,
 ) -> Result<()> {
-    out.grid = None;
-    out.items.clear();
-    let items = &mut out.items;
-    let mut push = |u: f64| -> Result<()> {
-        let w = u.exp();
+    let evaluate = |u: f64, w: f64| -> Result<GridSample> {
         let v = l.response(w);
         if v.re.is_nan() || v.im.is_nan() {
             return Err(FreqSpecError::NonFinite {
@@ -384,16 +391,34 @@ fn sample<L: FrequencyResponse + ?Sized>(
                 omega: w,
             });
         }
-        items.push(GridSample {
+        let dist = fast_norm(1.0 + v);
+        Ok(GridSample {
             u,
             w,
             l: v,
             mag: fast_norm(v),
             phase: 0.0,
             has_phase: false,
-            peaks: peak_quantities(v),
+            peaks: peak_quantities_with(v, dist),
+            dist,
             derived: false,
-        });
+        })
+    };
+    if out.grid.as_ref() == Some(grid) {
+        out.grid = None;
+        for x in &mut out.items {
+            *x = evaluate(x.u, x.w)?;
+        }
+        out.grid = Some(*grid);
+        return Ok(());
+    }
+    out.grid = None;
+    out.items.clear();
+    out.items
+        .reserve(grid.steps(grid.omega_min(), grid.omega_max()) + 1);
+    let items = &mut out.items;
+    let mut push = |u: f64| -> Result<()> {
+        items.push(evaluate(u, u.exp())?);
         Ok(())
     };
     push(grid.omega_min().ln())?;
@@ -470,22 +495,20 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     let q = |u: f64| (l.phase(u.exp()) + PI) / (2.0 * PI);
     fill_phases(l, s, floor);
     let level = |x: &GridSample| (x.phase + PI) / (2.0 * PI);
-    // A derived phase is evaluated wherever its pair of steps holds a crossing level (by the
-    // evaluated ends or by the derived middle) or it lies within 1e-7 of a level (it differs
+    // A step whose levels differ, or with a derived phase within 1e-7 of a level (it differs
     // from the evaluated phase by rounding, and by the error of the roots a rational factor's
-    // phase is computed from), so that the search below sees evaluated phases at every crossing.
-    for m in 1..s.len().saturating_sub(1) {
-        if s[m].derived {
-            let (a, b, c) = (level(&s[m - 1]), level(&s[m]), level(&s[m + 1]));
-            let (ka, kb, kc) = (a.floor() as i64, b.floor() as i64, c.floor() as i64);
-            if ka != kc || ka != kb || (b - b.round()).abs() < 1e-7 {
-                s[m].exact_phase(l);
-            }
-        }
-    }
-    let near = |x: &GridSample| x.derived && (level(x) - level(x).round()).abs() < 1e-7;
+    // phase is computed from), gets its phases evaluated before the search below, so that it
+    // sees evaluated phases at every crossing of the evaluated phase.
+    // A sample's level index and whether it is a derived phase near a level.
+    let info = |x: &GridSample| {
+        let q = level(x);
+        (fast_floor(q), x.derived && near_integer(q, 1e-7))
+    };
+    // `info` of s[i − 1] from the previous step, if its phase has not changed since.
+    let mut carried = None;
     for i in 1..s.len() {
         if s[i - 1].mag < floor && s[i].mag < floor {
+            carried = None;
             continue;
         }
         for j in [i - 1, i] {
@@ -497,10 +520,13 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
                 });
             }
         }
-        let (ka, kb) = (level(&s[i - 1]).floor(), level(&s[i]).floor());
-        if ka.to_bits() == kb.to_bits() && !near(&s[i - 1]) && !near(&s[i]) {
+        let (ka, near_a) = carried.unwrap_or_else(|| info(&s[i - 1]));
+        let (kb, near_b) = info(&s[i]);
+        carried = Some((kb, near_b));
+        if ka.to_bits() == kb.to_bits() && !near_a && !near_b {
             continue;
         }
+        carried = None;
         // A crossing (or possibly one): refine from evaluated phases, as the grid's search.
         for j in [i - 1, i] {
             if s[j].exact_phase(l).is_nan() {
@@ -512,7 +538,7 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
         }
         let (ua, ub) = (s[i - 1].u, s[i].u);
         let (qa, qb) = (level(&s[i - 1]), level(&s[i]));
-        let (ka, kb) = (qa.floor() as i64, qb.floor() as i64);
+        let (ka, kb) = (fast_floor(qa) as i64, fast_floor(qb) as i64);
         if ka == kb {
             continue;
         }
@@ -537,19 +563,55 @@ fn phase_crossovers<L: FrequencyResponse + ?Sized>(
     Ok(())
 }
 
+/// `x.floor()` without the library call (the x86-64 baseline has no rounding instruction, and
+/// the phase-crossover search floors every sample's level): exact for |x| < 2⁵², where the
+/// truncation `x as i64` is; the library otherwise. (−0.0 comes out as +0.0; a level
+/// (φ + π)/2π is never −0.0.)
+#[inline]
+fn fast_floor(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x.floor()
+    }
+}
+
+/// |x − round(x)| < `tol` (for `tol` < 0.5), without the library's `round`.
+#[inline]
+fn near_integer(x: f64, tol: f64) -> bool {
+    let f = fast_floor(x);
+    x - f < tol || f + 1.0 - x < tol
+}
+
+/// Longest run of samples whose phases [`fill_phases`] derives between two evaluated ones.
+const PHASE_CHAIN: usize = 16;
+
+/// How far (rad) the phase derived along a chain may end from the evaluated one: the derived
+/// phases are kept only when they agree with the evaluation at the chain's end to this (a turn
+/// of the phase missed by the principal arguments would show as a multiple of 2π), well inside
+/// the 1e-7 (of a turn) of `phase_crossovers`' re-evaluation next to a crossing level.
+const PHASE_CHAIN_TOLERANCE: f64 = 1e-7;
+
 /// The continuous phase at every sample a phase-crossover search needs (next to a step where
-/// |L| ≥ `floor`), evaluating it at every other sample only: where the evaluated phases at
-/// samples k and k + 2 differ by at most π/2 and L turns by less than π/2 in each of the two
-/// steps (Re(L_{k+1}·conj L_k) > 0 and Re(L_{k+2}·conj L_{k+1}) > 0), the phase at k + 1 is
-/// φ_k + arg(L_{k+1}·conj L_k) — exact unless the phase turns a full circle forward and back
-/// within the two steps (the grid's own assumption, one step finer). Samples next to a crossing
-/// get their phase evaluated before refinement (`phase_crossovers`). Evaluation failures are
-/// left to the callers' checks.
+/// |L| ≥ `floor`), evaluating it only at the ends of chains of up to [`PHASE_CHAIN`] steps:
+/// inside a chain, where L turns by less than π/2 in every step (Re(L_{k+1}·conj L_k) > 0), the
+/// phase at k + 1 is φ_k + arg(L_{k+1}·conj L_k) (one `atan` of the ratio instead of the
+/// loop's phase); the chain's derived phases are kept only if the one at its end agrees with the
+/// evaluated phase there to [`PHASE_CHAIN_TOLERANCE`], otherwise the chain is halved at an
+/// evaluated middle sample and each half checked in the same way (`settle_chain`). This is
+/// exact unless the phase turns a full circle forward and back within the chain (the grid's own
+/// assumption, a few steps wider). Samples next to a crossing get their phase evaluated before
+/// refinement (`phase_crossovers`). Evaluation failures are left to the callers' checks.
 fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor: f64) {
     let n = s.len();
-    let step_needed = |s: &[GridSample], i: usize| !(s[i].mag < floor && s[i + 1].mag < floor);
+    if n < 2 {
+        return;
+    }
+    let low = |x: &GridSample| x.mag < floor;
+    // Next to a step with |L| ≥ floor at one end.
     let needed = |s: &[GridSample], k: usize| {
-        (k > 0 && step_needed(s, k - 1)) || (k + 1 < n && step_needed(s, k))
+        !low(&s[k]) || (k > 0 && !low(&s[k - 1])) || (k + 1 < n && !low(&s[k + 1]))
     };
     let mut k = 0;
     while k < n {
@@ -557,22 +619,54 @@ fn fill_phases<L: FrequencyResponse + ?Sized>(l: &L, s: &mut [GridSample], floor
             k += 1;
             continue;
         }
-        s[k].phase_of(l);
-        if k + 2 < n && !s[k + 1].has_phase && needed(s, k + 1) && needed(s, k + 2) {
-            let (a, b) = (s[k].phase, s[k + 2].phase_of(l));
-            let r1 = s[k + 1].l * s[k].l.conj();
-            let r2 = s[k + 2].l * s[k + 1].l.conj();
-            if r1.re > 0.0 && r2.re > 0.0 && (b - a).abs() <= FRAC_PI_2 {
-                let m = &mut s[k + 1];
-                m.phase = a + r1.arg();
-                m.has_phase = true;
-                m.derived = true;
+        let start = s[k].phase_of(l);
+        // Derive forward from k while the steps are resolved, up to the chain's length.
+        let (mut j, mut acc) = (k, start);
+        let last = (k + PHASE_CHAIN).min(n - 1);
+        while j < last && !s[j + 1].has_phase && needed(s, j + 1) {
+            let r = s[j + 1].l * s[j].l.conj();
+            if !(r.re > 0.0 && r.re.is_finite() && r.im.is_finite()) {
+                break;
             }
-            k += 2;
+            acc += (r.im / r.re).atan();
+            s[j + 1].phase = acc;
+            j += 1;
+        }
+        if j > k {
+            // The chain's end evaluated: it checks the chain and is the next chain's start.
+            s[j].phase_of(l);
+            settle_chain(l, &mut s[k..=j], acc);
+            k = j;
         } else {
             k += 1;
         }
     }
+}
+
+/// Keeps the derived phases inside the chain `c` (its ends evaluated, its inside derived from
+/// `c[0]`, `derived_end` the phase derived for its last sample) if the derived end agrees with
+/// the evaluated one to [`PHASE_CHAIN_TOLERANCE`]; otherwise evaluates the middle sample and
+/// settles the two halves (the second's derived phases moved onto the evaluated middle).
+fn settle_chain<L: FrequencyResponse + ?Sized>(l: &L, c: &mut [GridSample], derived_end: f64) {
+    let last = c.len() - 1;
+    if last < 2 {
+        return;
+    }
+    if (c[last].phase - derived_end).abs() <= PHASE_CHAIN_TOLERANCE {
+        for x in &mut c[1..last] {
+            x.has_phase = true;
+            x.derived = true;
+        }
+        return;
+    }
+    let mid = last / 2;
+    let derived_mid = c[mid].phase;
+    let shift = c[mid].phase_of(l) - derived_mid;
+    settle_chain(l, &mut c[..=mid], derived_mid);
+    for x in &mut c[mid + 1..last] {
+        x.phase += shift;
+    }
+    settle_chain(l, &mut c[mid..], derived_end + shift);
 }
 
 /// Ms, Mt and sup |(1 − L)/(1 + L)| over the samples, refined (module docs); also refined from
@@ -585,55 +679,63 @@ fn peaks<L: FrequencyResponse + ?Sized>(
     phase_crossovers: &[Crossing],
 ) -> [Peak; 3] {
     let n = samples.len();
-    let mut out = [Peak {
-        omega: 0.0,
-        magnitude: 0.0,
-    }; 3];
-    for (k, peak) in out.iter_mut().enumerate() {
-        let mut best = (samples[0].u, samples[0].peaks[k]);
-        for s in samples {
-            if s.peaks[k] > best.1 {
-                best = (s.u, s.peaks[k]);
+    let f = |k: usize| move |u: f64| peak_quantities(l.response(u.exp()))[k];
+    // The largest sample of each quantity (the first, on ties).
+    let mut best = [0, 1, 2].map(|k| (samples[0].u, samples[0].peaks[k]));
+    for s in samples {
+        for (k, b) in best.iter_mut().enumerate() {
+            if s.peaks[k] > b.1 {
+                *b = (s.u, s.peaks[k]);
             }
         }
-        let threshold = best.1 * 0.98;
-        let f = |u: f64| peak_quantities(l.response(u.exp()))[k];
-        let mut refined = best;
-        // Grid-local maxima within 2 % of the largest sample, refined by Brent's method.
-        let (mut left, mut v) = (f64::NEG_INFINITY, samples[0].peaks[k]);
-        for i in 0..n {
-            let right = if i + 1 < n {
-                samples[i + 1].peaks[k]
-            } else {
-                f64::NEG_INFINITY
-            };
-            if v >= threshold && v >= left && v >= right {
-                let a = samples[i.saturating_sub(1)].u;
-                let b = samples[(i + 1).min(n - 1)].u;
-                let (u, m) = brent_max(f, a, b, samples[i].u, v);
-                if m > refined.1 {
-                    refined = (u, m);
+    }
+    let threshold = best.map(|b| b.1 * 0.98);
+    let mut refined = best;
+    // Grid-local maxima within 2 % of the largest sample, refined by Brent's method.
+    for i in 0..n {
+        for k in 0..3 {
+            let v = samples[i].peaks[k];
+            if v >= threshold[k] {
+                let left = if i > 0 {
+                    samples[i - 1].peaks[k]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                let right = if i + 1 < n {
+                    samples[i + 1].peaks[k]
+                } else {
+                    f64::NEG_INFINITY
+                };
+                if v >= left && v >= right {
+                    let a = samples[i.saturating_sub(1)].u;
+                    let b = samples[(i + 1).min(n - 1)].u;
+                    let (u, m) = brent_max(f(k), a, b, samples[i].u, v);
+                    if m > refined[k].1 {
+                        refined[k] = (u, m);
+                    }
                 }
             }
-            (left, v) = (v, right);
         }
-        for c in phase_crossovers {
-            let u0 = c.omega.ln();
-            let v0 = f(u0);
-            if v0 > refined.1 {
+    }
+    // From each phase crossover (L evaluated there once for the three quantities).
+    for c in phase_crossovers {
+        let u0 = c.omega.ln();
+        let at = peak_quantities(l.response(u0.exp()));
+        for (k, r) in refined.iter_mut().enumerate() {
+            let v0 = at[k];
+            if v0 > r.1 {
                 let j = samples.partition_point(|s| s.u < u0);
                 let a = samples[j.saturating_sub(1).min(n - 1)].u.min(u0);
                 let b = samples[j.min(n - 1)].u.max(u0);
-                let (u, m) = brent_max(f, a, b, u0, v0);
-                refined = if m > v0 { (u, m) } else { (u0, v0) };
+                let (u, m) = brent_max(f(k), a, b, u0, v0);
+                *r = if m > v0 { (u, m) } else { (u0, v0) };
             }
         }
-        *peak = Peak {
-            omega: refined.0.exp(),
-            magnitude: refined.1,
-        };
     }
-    out
+    refined.map(|(u, m)| Peak {
+        omega: u.exp(),
+        magnitude: m,
+    })
 }
 
 #[cfg(test)]
@@ -711,8 +813,9 @@ mod tests {
 
     #[test]
     fn derived_phases_are_the_evaluated_ones() {
-        // Every other sample's phase is derived from its neighbours' (fill_phases): it equals
-        // the evaluated phase, on loops with lags, resonances, integrators and delays.
+        // Most samples' phases are derived along chains from the evaluated ones at the chains'
+        // ends (fill_phases): they equal the evaluated phase, on loops with lags, resonances,
+        // integrators and delays.
         let pid = crate::ParallelPid::new(1.2, 0.45, 0.6, 0.06).unwrap();
         // Simple poles and zeros: the evaluated phase (a sum over the roots) is then accurate to
         // rounding. (With a multiple root, e.g. (s + 1)³, the computed roots carry an error
