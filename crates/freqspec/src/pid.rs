@@ -51,8 +51,10 @@ pub(crate) fn parallel_phase(kp: f64, ki: f64, kd: f64, tf: f64, omega: f64) -> 
 
 #[inline]
 fn parallel_response(kp: f64, ki: f64, kd: f64, tf: f64, omega: f64) -> Complex64 {
-    let s = Complex64::new(0.0, omega);
-    (Complex64::new(ki - kd * omega * omega, kp * omega)) / (s * (Complex64::new(1.0, tf * omega)))
+    // jω (1 + jTf ω) written out: (−ω·Tf ω, ω), the general product's bits up to the sign of
+    // a zero (it adds 0·1 and 0·Tf ω).
+    (Complex64::new(ki - kd * omega * omega, kp * omega))
+        / Complex64::new(-(omega * (tf * omega)), omega)
 }
 
 impl FrequencyResponse for ParallelPid {

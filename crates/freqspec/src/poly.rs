@@ -20,6 +20,19 @@ pub(crate) fn horner_desc(p: &[f64], s: Complex64) -> Complex64 {
     acc
 }
 
+/// Evaluates a real polynomial (highest power first) at `s = jω`: [`horner_desc`] with the
+/// product by `jω` written out, `(a + jb)·jω = −bω + jaω`. The same bits as `horner_desc` at
+/// `Complex64::new(0.0, omega)` for finite values (the general product adds `a·0` and `b·0`,
+/// which only ever change the sign of a zero), in a third of its multiplications.
+#[inline]
+pub(crate) fn horner_desc_imaginary(p: &[f64], omega: f64) -> Complex64 {
+    let (mut re, mut im) = (0.0, 0.0);
+    for &c in p {
+        (re, im) = (c - im * omega, re * omega);
+    }
+    Complex64::new(re, im)
+}
+
 /// Evaluates a real polynomial (lowest power first) and its derivative at `x`.
 #[inline]
 pub(crate) fn horner_asc_with_derivative(p: &[f64], x: f64) -> (f64, f64) {

@@ -1,7 +1,7 @@
 //! Rational transfer functions with real polynomial numerator and denominator.
 
 use crate::error::{FreqSpecError, Result};
-use crate::poly::{RootScratch, complex_roots_desc_into, horner_desc};
+use crate::poly::{RootScratch, complex_roots_desc_into, horner_desc_imaginary};
 use crate::response::{ClosedLoopStability, FrequencyResponse, Stability, root_phase};
 use core::f64::consts::PI;
 use num_complex::Complex64;
@@ -201,8 +201,8 @@ pub(crate) fn convolve_into(a: &[f64], b: &[f64], out: &mut Vec<f64>) {
 impl FrequencyResponse for TransferFunction {
     #[inline]
     fn response(&self, omega: f64) -> Complex64 {
-        let s = Complex64::new(0.0, omega);
-        horner_desc(&self.numerator, s) / horner_desc(&self.denominator, s)
+        horner_desc_imaginary(&self.numerator, omega)
+            / horner_desc_imaginary(&self.denominator, omega)
     }
 
     /// Sum of per-root continuous phases (see the trait's convention).
