@@ -565,28 +565,40 @@ impl Population {
     /// [`commit_all_trial_points`](Self::commit_all_trial_points): the same decision and copy,
     /// from the committed position `i` (the trial's point and values).
     pub(crate) fn select_committed(&mut self, i: usize, strict: bool) -> bool {
-        let (ft, vt, fb, vb) = (
-            self.objectives[i],
-            self.violations[i],
-            self.best_objectives[i],
-            self.best_violations[i],
-        );
+        let (ft, vt) = (self.objectives[i], self.violations[i]);
+        self.select_into_best(i, ft, vt, strict, Row::Current)
+    }
+
+    /// The DE selection of [`select_trial`](Self::select_trial) and
+    /// [`select_committed`](Self::select_committed): personal best `i` becomes the point of
+    /// `row` `i`, with values `(ft, vt)`, if that is better (`strict`) or not worse (`!strict`).
+    #[inline]
+    fn select_into_best(&mut self, i: usize, ft: f64, vt: f64, strict: bool, row: Row) -> bool {
+        let (fb, vb) = (self.best_objectives[i], self.best_violations[i]);
         let accept = if strict {
             self.better(ft, vt, fb, vb)
         } else {
             !self.better(fb, vb, ft, vt)
         };
-        if !accept {
-            return false;
+        if accept {
+            self.store_best(i, ft, vt, row);
         }
+        accept
+    }
+
+    /// Copies the point and constraint values of `row` `i`, with values `(f, v)`, into personal
+    /// best `i`.
+    #[inline]
+    fn store_best(&mut self, i: usize, f: f64, v: f64, row: Row) {
         let (d, m) = (self.dim, self.m);
-        self.best_positions[i * d..(i + 1) * d]
-            .copy_from_slice(&self.positions[i * d..(i + 1) * d]);
-        self.best_objectives[i] = ft;
-        self.best_violations[i] = vt;
-        self.best_constraints[i * m..(i + 1) * m]
-            .copy_from_slice(&self.constraints[i * m..(i + 1) * m]);
-        true
+        let (x, g) = match row {
+            Row::Current => (&self.positions, &self.constraints),
+            Row::Trial => (&self.trial, &self.trial_constraints),
+        };
+        self.best_positions[i * d..(i + 1) * d].copy_from_slice(&x[i * d..(i + 1) * d]);
+        self.best_objectives[i] = f;
+        self.best_violations[i] = v;
+        self.best_constraints[i * m..(i + 1) * m].copy_from_slice(&g[i * m..(i + 1) * m]);
     }
 
     /// Copies trial row `i` (point and values, not the velocity) into current position `i` (DE).
@@ -611,40 +623,16 @@ impl Population {
         ) {
             return false;
         }
-        let (d, m) = (self.dim, self.m);
-        self.best_positions[i * d..(i + 1) * d]
-            .copy_from_slice(&self.positions[i * d..(i + 1) * d]);
-        self.best_objectives[i] = self.objectives[i];
-        self.best_violations[i] = self.violations[i];
-        self.best_constraints[i * m..(i + 1) * m]
-            .copy_from_slice(&self.constraints[i * m..(i + 1) * m]);
+        let (f, v) = (self.objectives[i], self.violations[i]);
+        self.store_best(i, f, v, Row::Current);
         true
     }
 
     /// DE selection: replaces personal best `i` by trial `i` if the trial is better (`strict`) or
     /// not worse (`!strict`) by Deb's rules (or the ε-level comparison); returns whether it did.
     pub fn select_trial(&mut self, i: usize, strict: bool) -> bool {
-        let (ft, vt, fb, vb) = (
-            self.trial_objective[i],
-            self.trial_violation[i],
-            self.best_objectives[i],
-            self.best_violations[i],
-        );
-        let accept = if strict {
-            self.better(ft, vt, fb, vb)
-        } else {
-            !self.better(fb, vb, ft, vt)
-        };
-        if !accept {
-            return false;
-        }
-        let (d, m) = (self.dim, self.m);
-        self.best_positions[i * d..(i + 1) * d].copy_from_slice(&self.trial[i * d..(i + 1) * d]);
-        self.best_objectives[i] = ft;
-        self.best_violations[i] = vt;
-        self.best_constraints[i * m..(i + 1) * m]
-            .copy_from_slice(&self.trial_constraints[i * m..(i + 1) * m]);
-        true
+        let (ft, vt) = (self.trial_objective[i], self.trial_violation[i]);
+        self.select_into_best(i, ft, vt, strict, Row::Trial)
     }
 
     /// Makes personal best `i` the global best if it is strictly better (Deb, or the
@@ -933,6 +921,15 @@ impl State for Population {
         }
         Some(widest)
     }
+}
+
+/// Which row of a [`Population`] a point is copied from.
+#[derive(Debug, Clone, Copy)]
+enum Row {
+    /// The current positions.
+    Current,
+    /// The trial rows.
+    Trial,
 }
 
 #[cfg(test)]
