@@ -1,9 +1,10 @@
 //! Uniform deviates read from the random stream in blocks.
 //!
 //! `rng.random::<f64>()` (rand 0.9's `StandardUniform`) takes one `next_u64` and keeps its 53
-//! high bits: `(u >> 11) · 2⁻⁵³`. The hot loops that need several of them with nothing drawn in
-//! between (the PSO move's r1, r2, DE's crossover draws) read their words with one
-//! `fill_bytes` into a stack buffer instead, and convert them with the same formula.
+//! high bits: `(u >> 11) · 2⁻⁵³`. A hot loop that needs several of them with nothing drawn in
+//! between (the PSO move's r1, r2, under a boundary rule that draws nothing) reads its words with
+//! one `fill_bytes` into a stack buffer instead, and converts them with the same formula. (DE's
+//! crossover draws were tried this way and were not faster: they stay one by one.)
 //!
 //! For rand_core's `BlockRng` (ChaCha8, the default, and every ChaCha generator) and for every
 //! generator whose `fill_bytes` is `rand_core::impls::fill_bytes_via_next`, `fill_bytes` of
